@@ -7,7 +7,7 @@ small vocabulary of this module: the functions ``cos``, ``sin``, ``tan``, ``sec`
 down on the computing form, ``name`` being its column header in the paper's notation
 ("x(5)", "1 + x(5)/f·tan φ", "ω₁"); readings enter through ``asarray(value, name)``. In
 float64 ``written`` returns its argument at once and the functions are numpy's. Inside
-``with DeskCalculator(...):`` (see :mod:`jerie.desk`) the values are
+``with DeskCalculator(...):`` (see :mod:`jerie.hand.desk`) the values are
 :class:`decimal.Decimal` (numpy object arrays), ``written`` rounds a value to the decimals
 carried on the form for its kind of quantity, and the functions are looked up in printed
 five-place tables. One implementation, two arithmetics.
@@ -25,8 +25,8 @@ The kinds of quantity (the desk calculator carries a number of decimals for each
 
 The steps of the procedure are marked on the functions that carry them out, with the
 decorator :func:`step`: ``@step("reduction", count="(8) kappa")`` above ``reduce_kappa``.
-The computing forms (:mod:`jerie.forms`) group the written quantities by these marks, and
-the operation counts (:mod:`jerie.counts`) put each operation down to its step by them. A
+The computing forms (:mod:`jerie.hand.forms`) group the written quantities by these marks, and
+the operation counts (:mod:`jerie.hand.counts`) put each operation down to its step by them. A
 mark is a note in a registry; the function itself is returned unchanged, so float64 pays
 nothing for it.
 """
@@ -182,8 +182,8 @@ def step(form=None, *, count=None, scope=None):
 
     ``form`` the computing form that the quantities written inside the function belong to,
     and those written by the unmarked helpers it calls (``"reduction"``, ``"approximation"``,
-    ``"model"``, ``"transfer"`` ...: :data:`jerie.forms.TITLES`); ``count`` the step under
-    which :mod:`jerie.counts` puts its operations (default ``form``); ``scope`` (one of
+    ``"model"``, ``"transfer"`` ...: :data:`jerie.hand.forms.TITLES`); ``count`` the step under
+    which :mod:`jerie.hand.counts` puts its operations (default ``form``); ``scope`` (one of
     :data:`SCOPES`): a call of the function is one relative orientation (the forms number
     its approximations), one model of a strip, or the approximate bx of section 12.
     The innermost marked function that says a thing decides it. The function is returned

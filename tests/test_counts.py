@@ -8,9 +8,9 @@ import pandas as pd
 import pytest
 
 from jerie import arith
-from jerie.counts import (Counted, CountingDesk, DeskTimes, Tally, model_counts, section7,
+from jerie.hand.counts import (Counted, CountingDesk, DeskTimes, Tally, model_counts, section7,
                           section7_relief)
-from jerie.example import worked_pair
+from jerie.hand.example import worked_pair
 
 # per point of the reduction, read off (8), (9), (10), (12), (13) as jerie.reduction writes
 # them: (multiplications, divisions, additions); plus, once per reduction, the look-ups and
@@ -138,7 +138,7 @@ def test_every_operation_is_put_down_to_a_marked_step(pair, method, approximatio
     """The step of an operation is the mark (jerie.arith.step) of the innermost marked
     function it runs in, never the text of the source line: the parallaxes (14) and the
     addition of the increments are functions of their own."""
-    from jerie.counts import APPROXIMATION, REDUCTION
+    from jerie.hand.counts import APPROXIMATION, REDUCTION
     from jerie.pair import add_increments, orient_pair, remaining_parallaxes
     from jerie.reduction import reduce_kappa
 

@@ -11,9 +11,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from jerie import arith
-from jerie.desk import DeskCalculator, gauss_elimination, printed_table
+from jerie.hand.desk import DeskCalculator, gauss_elimination, printed_table
 from jerie.errors import GeometryError
-from jerie.example import worked_pair
+from jerie.hand.example import worked_pair
 
 RHO_MIN = math.pi / 10800          # one minute of arc in radians
 
@@ -174,7 +174,7 @@ def test_gauss_elimination_in_decimal():
 # --- the same code as float64 --------------------------------------------------------------
 
 def test_desk_run_of_a_pair_within_the_derived_bound():
-    from jerie.bound import compare_pair
+    from jerie.hand.bound import compare_pair
 
     pair = worked_pair()
     comparison = compare_pair(pair.x, pair.y, pair.x_star, pair.y_star, pair.f, pair.roles)
@@ -189,8 +189,8 @@ def test_desk_run_of_a_pair_within_the_derived_bound():
 def test_finer_desk_converges_to_float64():
     """More digits, seven-place tables and two more decimals everywhere: the bound and the
     difference from float64 both shrink, as they must if the desk runs the same code."""
-    from jerie.desk import DEFAULT_DECIMALS
-    from jerie.bound import compare_pair
+    from jerie.hand.desk import DEFAULT_DECIMALS
+    from jerie.hand.bound import compare_pair
 
     pair = worked_pair()
     coarse = compare_pair(pair.x, pair.y, pair.x_star, pair.y_star, pair.f, pair.roles)
@@ -205,8 +205,8 @@ def test_finer_desk_converges_to_float64():
 
 
 def test_desk_run_of_the_worked_strip_within_the_derived_bound():
-    from jerie.bound import compare_strip
-    from jerie.example import worked_strip
+    from jerie.hand.bound import compare_strip
+    from jerie.hand.example import worked_strip
 
     _, observations, control = worked_strip()
     comparison = compare_strip(observations, 152.0, control)
@@ -219,7 +219,7 @@ def test_desk_run_of_the_worked_strip_within_the_derived_bound():
 @pytest.mark.parametrize("seed, relief, method", [(3, 0.0, "flat"), (11, 0.15, "mountain"),
                                                   (29, 0.3, "mountain"), (42, 0.1, "flat")])
 def test_desk_pairs_within_the_bound(seed, relief, method):
-    from jerie.bound import compare_pair
+    from jerie.hand.bound import compare_pair
     from jerie.synthetic import synthetic_pair
 
     pair = synthetic_pair(seed=seed, relief=relief, extra_points=4, noise=0.002)

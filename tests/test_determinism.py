@@ -5,7 +5,7 @@ the way the handout build runs it (``tools/build_handouts.py``), the two with di
 string-hash seeds (PYTHONHASHSEED 0 and 1: set and dict orders of strings differ between
 them); every text output (streams, text/plain, text/html, text/latex, errors) must be the
 same. Aside, as the issue allows: timings and memory addresses in reprs. (The element ids
-of the HTML tables are counted by :func:`jerie.display.show_table`, not random as pandas'
+of the HTML tables are counted by :func:`classroom.display.show_table`, not random as pandas'
 Styler makes them, so they must agree too.)
 
 The subset, and why: executing all eleven notebooks twice takes some 100 s of the 2-core
@@ -73,7 +73,7 @@ def text_outputs(nb):
 
 def test_aside_patterns_leave_numbers_alone():
     """The normalisation takes away addresses and timings, not results (table ids are
-    counted by jerie.display.show_table, so they stay)."""
+    counted by classroom.display.show_table, so they stay)."""
     assert normalised("<Figure at 0x7f3a2b1c9d00>") == "<Figure at 0xADDRESS>"
     assert normalised("done in 0.35 s") == "done in TIME"
     assert normalised("Wall time: 1.2 s") == "Wall time: TIME"

@@ -6,7 +6,7 @@ matplotlib.use("Agg")
 
 import numpy as np  # noqa: E402
 
-from jerie.figures import figure_1, parallax_patterns  # noqa: E402
+from classroom.figures import figure_1, parallax_patterns  # noqa: E402
 
 
 def test_figure_1_draws_the_six_points():
@@ -33,8 +33,8 @@ def test_parallax_patterns_draw_five_panels_and_a_key():
 
 
 def test_neglected_terms_figure():
-    from derivations.walkthrough import growth_with_size, parallax_over_picture
-    from jerie.figures import neglected_terms
+    from classroom.symbolic import growth_with_size, parallax_over_picture
+    from classroom.figures import neglected_terms
 
     fig = neglected_terms(parallax_over_picture(n=9), growth_with_size(sizes=(0.01, 0.02), n=9))
     by_title = {ax.get_title(): ax for ax in fig.axes}
@@ -46,9 +46,9 @@ def test_neglected_terms_figure():
 
 
 def test_convergence_figure_has_a_line_per_method():
-    from jerie.figures import convergence
+    from classroom.figures import convergence
     from jerie.synthetic import synthetic_pair
-    from jerie.walkthrough import compare_methods
+    from classroom.numeric import compare_methods
 
     pair = synthetic_pair(seed=1, relief=0.3, max_angle=0.02, max_base_ratio=0.02)
     results = compare_methods(pair)
@@ -59,7 +59,7 @@ def test_convergence_figure_has_a_line_per_method():
 
 
 def test_strip_plan_profile_draws_centres_and_points():
-    from jerie.figures import strip_plan_profile
+    from classroom.figures import strip_plan_profile
     from jerie.strip import form_strip
     from jerie.synthetic_strip import synthetic_strip
 
@@ -75,7 +75,7 @@ def test_strip_plan_profile_draws_centres_and_points():
 
 
 def test_three_photographs_show_both_models_points():
-    from jerie.figures import three_photographs
+    from classroom.figures import three_photographs
 
     fig = three_photographs(photo_format=230.0, overlap=0.6, d=80.0)
     ax = fig.axes[0]

@@ -9,9 +9,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from jerie.desk import DeskCalculator
-from jerie.example import worked_pair, worked_strip
-from jerie.forms import (computation_text, display_frame, pair_forms, show_form, strip_forms,
+from jerie.hand.desk import DeskCalculator
+from jerie.hand.example import worked_pair, worked_strip
+from classroom.display import show_form
+from jerie.hand.forms import (computation_text, display_frame, pair_forms, strip_forms,
                          write_csv)
 from jerie.pair import orient_pair
 

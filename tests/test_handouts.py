@@ -279,11 +279,11 @@ def test_only_names_an_unknown_notebook(tmp_path):
 
 
 # ---------------------------------------------------------------------------------------
-# jerie.display: the tables and figures the handouts rely on
+# classroom.display: the tables and figures the handouts rely on
 # ---------------------------------------------------------------------------------------
 
 def test_show_table_bundle():
-    from jerie.display import table_bundle
+    from classroom.display import table_bundle
 
     df = pd.DataFrame({"x_1 (mm)": [1.23456, -0.0001, 3.0], "ω": [0.5, -2.0, 1e-4], "n": [1, 2, 3]})
     bundle = table_bundle(df, decimals={"x_1 (mm)": 2, "ω": 5}, caption="Elements & ω, $\\phi$")
@@ -300,7 +300,7 @@ def test_show_table_bundle():
 
 
 def test_show_table_int_decimals_and_styler():
-    from jerie.display import table_bundle
+    from classroom.display import table_bundle
 
     df = pd.DataFrame({"a": [1.0, 2.0], "b": [3, 4]}, index=pd.Index([1, 2], name="point"))
     latex = table_bundle(df, decimals=3)["text/latex"]
@@ -312,7 +312,7 @@ def test_show_table_int_decimals_and_styler():
 
 
 def test_long_tables_break_across_pages():
-    from jerie.display import LONG_TABLE_ROWS, table_bundle
+    from classroom.display import LONG_TABLE_ROWS, table_bundle
 
     df = pd.DataFrame({"v": range(LONG_TABLE_ROWS + 5)})
     assert "\\begin{longtable}" in table_bundle(df)["text/latex"]
@@ -322,7 +322,7 @@ def test_setup_notebook_outside_ipython():
     import matplotlib as mpl
     import numpy as np
 
-    from jerie.display import setup_notebook
+    from classroom.display import setup_notebook
 
     # the settings are global: restore them after the test
     with mpl.rc_context(), np.printoptions(), pd.option_context("display.width", 80):

@@ -64,9 +64,9 @@ def test_first_code_cell_sets_up_the_display(path):
     code = [c for c in nb.cells if c.cell_type == "code"]
     assert code, f"{path.name} has no code cell"
     first = code[0].source
-    assert "from jerie.display import" in first and "setup_notebook()" in first, (
+    assert "from classroom.display import" in first and "setup_notebook()" in first, (
         f"{path.name}: the first code cell must run "
-        "`from jerie.display import setup_notebook, show_table; setup_notebook()` "
+        "`from classroom.display import setup_notebook, show_table; setup_notebook()` "
         "(vector figures and table output for the PDF handout)"
     )
 
@@ -144,5 +144,5 @@ def test_tables_have_a_latex_form(handout_build, path):
     ]
     assert not plain, (
         f"{path.name}: cells {plain} display tables without a LaTeX form (they would print "
-        "as plain text in the handout); use jerie.display.show_table(df, decimals=...)"
+        "as plain text in the handout); use classroom.display.show_table(df, decimals=...)"
     )

@@ -9,9 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from jerie.example import worked_pair, worked_strip
+from jerie.hand.example import worked_pair, worked_strip
 from jerie.pair import orient_pair
-from jerie.sheet import (Formulas, LibreOfficeMissing, Node, build_workbook, cell_of,
+from jerie.hand.sheet import (Formulas, LibreOfficeMissing, Node, build_workbook, cell_of,
                          pair_workbook, recalculate, render, soffice, strip_workbook)
 
 TOLERANCE = 1e-9
@@ -163,7 +163,7 @@ def test_formulas_keep_precedence_and_argument_order(recalculated):
 def test_cell_values_are_the_float64_forms():
     """The formula arithmetic computes every cell's value as float64 does: the workbook's
     values equal the float64 forms cell by cell (no LibreOffice needed)."""
-    from jerie.forms import pair_forms
+    from jerie.hand.forms import pair_forms
 
     pair = worked_pair()
     book, computation = pair_workbook(pair.x, pair.y, pair.x_star, pair.y_star, pair.f,

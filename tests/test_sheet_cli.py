@@ -5,7 +5,7 @@ import pandas as pd
 import pytest
 from openpyxl import load_workbook
 
-from jerie.example import worked_pair
+from jerie.hand.example import worked_pair
 
 from conftest import run_jerie
 

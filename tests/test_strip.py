@@ -15,7 +15,7 @@ import pytest
 from jerie.rotation import rotation_matrix
 from jerie.strip import form_strip
 from jerie.synthetic_strip import synthetic_strip
-from jerie.walkthrough import similarity_fit
+from classroom.numeric import similarity_fit
 
 TOLERANCE_MM = 1e-10            # the orientations' tolerance (the issue's)
 

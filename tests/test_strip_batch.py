@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from jerie.desk import DeskCalculator
+from jerie.hand.desk import DeskCalculator
 from jerie.errors import InputError, NotConverged
 from jerie.strip import form_strip
 from jerie.synthetic_strip import synthetic_strip

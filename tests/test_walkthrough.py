@@ -1,9 +1,9 @@
-"""jerie.walkthrough: the numeric helpers of the classroom notebooks compute what they say."""
+"""classroom.numeric: the numeric helpers of the classroom notebooks compute what they say."""
 
 import numpy as np
 import pytest
 
-from jerie import walkthrough as w
+from classroom import numeric as w
 from jerie.approximate import bases_and_d, mountain_terrain
 from jerie.parallax import ELEMENTS, Elements, six_point_coefficients
 from jerie.projection import project, standard_position

@@ -1,4 +1,4 @@
-"""derivations.walkthrough: the LaTeX and the tables of the notebooks, and the size of what
+"""classroom.symbolic: the LaTeX and the tables of the notebooks, and the size of what
 (14) neglects, computed as they claim."""
 
 import numpy as np
@@ -6,7 +6,7 @@ import pytest
 import sympy as sp
 
 from derivations import errata
-from derivations import walkthrough as w
+from classroom import symbolic as w
 from derivations.printed import PRINTED
 from derivations.symbols import UNKNOWNS
 

@@ -22,8 +22,8 @@ What it does, in order:
    DejaVu Sans Mono (Greek in text, code and tables), a title block citing Jerie's paper
    with the notebook's first ``#`` heading as the title (keep it plain text; Unicode Greek
    is fine), running heads and page numbers,
-   no code prompts, figures as vector graphics (``jerie.display.setup_notebook``), tables
-   as LaTeX tables (``jerie.display.show_table``). Tags for the PDF only:
+   no code prompts, figures as vector graphics (``classroom.display.setup_notebook``), tables
+   as LaTeX tables (``classroom.display.show_table``). Tags for the PDF only:
    ``remove-cell`` (the whole cell), ``remove-input`` / ``hide-input`` (the code),
    ``remove-output`` / ``hide-output`` (the outputs).
 4. Merges the executed notebooks into one (a heading and a new page per notebook, one

@@ -11,9 +11,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..desk import ANGLE_UNITS, DeskCalculator
+from ..hand.desk import ANGLE_UNITS, DeskCalculator
 from ..errors import GeometryError, InputError, NotConverged
-from ..example import F as EXAMPLE_F
+from ..hand.example import F as EXAMPLE_F
 from ..io import check_focal, read_pair
 from ..points import assign_roles
 from .pair import in_file, not_converged_message
@@ -111,7 +111,7 @@ def _comparison_text(comparison):
 
 
 def _counts_text(args, pair):
-    from ..counts import DeskTimes, model_counts, section7, section7_relief
+    from ..hand.counts import DeskTimes, model_counts, section7, section7_relief
 
     x, y, x_star, y_star, f, roles = pair
     times = DeskTimes()
@@ -130,7 +130,7 @@ def _counts_text(args, pair):
              "Per model:", show(counts.table(times)), "",
              f"Times per operation (s): multiplication {times.multiplication:g}, division "
              f"{times.division:g}, addition or subtraction {times.addition:g}, table look-up "
-             f"{times.lookup:g} (sources in jerie.counts). Hours of computing for the model: "
+             f"{times.lookup:g} (sources in jerie.hand.counts). Hours of computing for the model: "
              f"{counts.hours(times):.2f}", "",
              "Section 7 in numbers: the reductions dominate, so the number of repetitions "
              "decides the cost. This model by both methods:",
@@ -141,9 +141,9 @@ def _counts_text(args, pair):
 
 
 def run(args):
-    from ..bound import compare_pair, compare_strip
-    from ..example import worked_example, worked_strip
-    from ..forms import computation_text, pair_forms, write_csv
+    from ..hand.bound import compare_pair, compare_strip
+    from ..hand.example import worked_example, worked_strip
+    from ..hand.forms import computation_text, pair_forms, write_csv
 
     checked = _check(args)
     outputs = []
@@ -166,7 +166,7 @@ def run(args):
                                                        tolerance=args.tolerance,
                                                        desk_result=computation.result))]
         if args.xlsx:
-            from ..sheet import strip_workbook
+            from ..hand.sheet import strip_workbook
 
             workbook = strip_workbook(
                 observations, f, control, method=args.method,
@@ -198,7 +198,7 @@ def run(args):
                     desk=arithmetic, method=args.method, tolerance=args.tolerance,
                     points=data.points, desk_result=computation.result)))
         if args.xlsx:
-            from ..sheet import pair_workbook
+            from ..hand.sheet import pair_workbook
 
             workbook = pair_workbook(
                 data.x, data.y, data.x_star, data.y_star, args.focal, roles,

@@ -26,14 +26,14 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .approximate import (bases_and_d, flat_terrain_from_bases, least_squares,
+from jerie.approximate import (bases_and_d, flat_terrain_from_bases, least_squares,
                           mountain_terrain, omega_coefficients, omega_from_both_halves,
                           other_elements, six_point_least_squares, weighted_quotients)
-from .pair import PairResult, orient_pair
-from .parallax import ELEMENTS, Elements, six_point_coefficients
-from .projection import project, standard_position
-from .reduction import reduce
-from .rotation import collinearity, rotation_matrix
+from jerie.pair import PairResult, orient_pair
+from jerie.parallax import ELEMENTS, Elements, six_point_coefficients
+from jerie.projection import project, standard_position
+from jerie.reduction import reduce
+from jerie.rotation import collinearity, rotation_matrix
 
 #: The camera and point of the forward-chain example of notebook 02 (metres, mm, radians).
 EXAMPLE_CAMERA = {"bx": 900.0, "by": 20.0, "bz": -15.0, "omega": 0.02, "phi": -0.015,
@@ -174,7 +174,7 @@ def mountain_form(result: PairResult, step=0, roles=range(6)):
     must be kept with ``keep_steps`` (:func:`compare_methods` does); ``roles`` are the
     positions of the six points among the pair's points. Column headers and quantity
     names are LaTeX math where they need subscripts (``$b_i$ (mm)``), for
-    :func:`jerie.display.show_table`.
+    :func:`classroom.display.show_table`.
     """
     s = result.steps[step]
     im = s.intermediates
@@ -260,7 +260,7 @@ def misprints_on_a_photograph(values=None) -> pd.DataFrame:
     from derivations.symbols import Z, bz
     import sympy as sp
 
-    from .absolute import model_rotation
+    from jerie.absolute import model_rotation
 
     v = dict(PHOTOGRAPH if values is None else values)
     F = v["f"]
@@ -448,7 +448,7 @@ def scale_transfer_table(strip, observations, k) -> pd.DataFrame:
     picture's reduced abscissa), and bx from this point alone by (19); the model's bx is
     the least-squares value over all of them (:func:`jerie.scale.scale_transfer`).
     """
-    from .reduction import reduce_rotations
+    from jerie.reduction import reduce_rotations
 
     model, previous = strip.models[k], strip.models[k - 1]
     photo = strip.photo_names[k]
@@ -487,10 +487,10 @@ _UNIT_OF_KIND = {"coordinate": "mm", "parallax": "mm", "length": "m", "ratio": "
 
 
 def desk_settings(desk) -> pd.DataFrame:
-    """What the desk calculator ``desk`` (:class:`jerie.desk.DeskCalculator`) writes on the
+    """What the desk calculator ``desk`` (:class:`jerie.hand.desk.DeskCalculator`) writes on the
     form: a row per kind of quantity, the unit of the last digit kept."""
-    from . import arith
-    from .desk import WRITTEN_UNIT
+    from jerie import arith
+    from jerie.hand.desk import WRITTEN_UNIT
 
     unit = WRITTEN_UNIT[desk.angle_unit]
     rows = []
@@ -508,7 +508,7 @@ def desk_settings(desk) -> pd.DataFrame:
 def desk_beside_float64(desk_run, float_run, form, columns) -> pd.DataFrame:
     """One computing form in desk arithmetic beside the same form in float64.
 
-    ``desk_run``, ``float_run``: :class:`jerie.forms.Computation` of the same data;
+    ``desk_run``, ``float_run``: :class:`jerie.hand.forms.Computation` of the same data;
     ``form`` the form's name; ``columns`` the body columns to set side by side. A row per
     point: each column as the desk computer wrote it, as float64 has it, and float64 less
     desk.
@@ -532,7 +532,7 @@ def model_readings(observations, left, right):
     x*, y* from the right one, at their common points in the order of the left picture;
     ``roles`` the six points of section 4 (:func:`jerie.points.assign_roles`).
     """
-    from .points import assign_roles
+    from jerie.points import assign_roles
 
     a = observations[observations["photo"].astype(str) == str(left)].set_index("point")
     b = observations[observations["photo"].astype(str) == str(right)].set_index("point")
@@ -543,7 +543,7 @@ def model_readings(observations, left, right):
 
 
 def workbook_cells(workbook, sheet, coordinates) -> pd.DataFrame:
-    """A few cells of a live spreadsheet (:class:`jerie.sheet.Workbook`): what the cell
+    """A few cells of a live spreadsheet (:class:`jerie.hand.sheet.Workbook`): what the cell
     holds (a value, or the formula a spreadsheet program computes) and, for a formula,
     the float64 value the program will show."""
     ws = workbook.book[sheet]
@@ -561,9 +561,9 @@ def form_parts(form, desk=None, max_columns=8):
     its rows in groups of at most ``max_columns`` columns (the point names repeated).
 
     Returns a list of (caption, DataFrame of the values as written: strings), for
-    :func:`jerie.display.show_table`; the first caption is the form's title.
+    :func:`classroom.display.show_table`; the first caption is the form's title.
     """
-    from .forms import display_frame
+    from jerie.hand.forms import display_frame
 
     out = []
     if form.head is not None:
@@ -582,7 +582,7 @@ def form_parts(form, desk=None, max_columns=8):
 
 
 def comparison_rows(comparison, kinds=("centres", "angles")) -> pd.DataFrame:
-    """The rows of a :class:`jerie.bound.Comparison` table that belong to the photographs
+    """The rows of a :class:`jerie.hand.bound.Comparison` table that belong to the photographs
     (projection centres X0, Y0, Z0 and the angles), leaving out the points."""
     table = comparison.table
     photo = table["quantity"].str.contains(r" (?:X0|Y0|Z0|omega|phi|kappa)$")

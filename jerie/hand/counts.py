@@ -49,9 +49,9 @@ from decimal import Decimal
 import numpy as np
 import pandas as pd
 
-from . import arith
+from .. import arith
 from .desk import DeskCalculator
-from .pair import remaining_parallaxes
+from ..pair import remaining_parallaxes
 
 OPERATIONS = ("multiplications", "divisions", "additions", "look-ups", "written")
 OTHER = "other"
@@ -357,8 +357,8 @@ def model_counts(x, y, x_star, y_star, f, roles, method="mountain", desk=None,
     approximation on the six points of section 4 (every reduction (8)-(13), parallaxes
     (14), approximation (15) or (18)), then one reduction of the other points with the
     final elements. ``desk`` a :class:`CountingDesk` (default: the default settings)."""
-    from .pair import orient_pair
-    from .reduction import reduce
+    from ..pair import orient_pair
+    from ..reduction import reduce
 
     desk = desk or CountingDesk()
     roles = np.asarray(roles, dtype=int)
@@ -427,8 +427,8 @@ def section7_relief(reliefs=(0.0, 0.1, 0.2, 0.3), seed=1955, times: DeskTimes | 
     approximations the desk calculator needed (and float64 with the same stopping rule) and
     the hours of the model."""
     from .forms import default_tolerance
-    from .pair import orient_pair
-    from .synthetic import synthetic_pair
+    from ..pair import orient_pair
+    from ..synthetic import synthetic_pair
 
     times = times or DeskTimes()
     rows = []

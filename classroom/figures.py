@@ -12,9 +12,9 @@ import numpy as np
 import matplotlib as mpl
 import matplotlib.pyplot as plt
 
-from .parallax import ELEMENTS, Elements, parallax_coefficients
-from .points import ROLE_SIGN
-from .projection import project
+from jerie.parallax import ELEMENTS, Elements, parallax_coefficients
+from jerie.points import ROLE_SIGN
+from jerie.projection import project
 
 LABELS = {"omega": r"$d\omega$", "phi": r"$d\varphi$", "kappa": r"$d\kappa$",
           "by_bx": r"$d(b_y/b_x)$", "bz_bx": r"$d(b_z/b_x)$"}
@@ -149,8 +149,8 @@ def parallax_patterns(f=152.0, flying_height=1500.0, base=92.0, step=0.01, grid=
 def neglected_terms(grid, growth, base=92.0, d=80.0):
     """What (14) neglects: a map over the overlap, and its growth with the elements.
 
-    ``grid`` a result of :func:`derivations.walkthrough.parallax_over_picture`, ``growth``
-    one of :func:`derivations.walkthrough.growth_with_size`. Left: exact y-parallax less
+    ``grid`` a result of :func:`classroom.symbolic.parallax_over_picture`, ``growth``
+    one of :func:`classroom.symbolic.growth_with_size`. Left: exact y-parallax less
     (14) over the overlap of the new picture (mm), the six points of section 4 marked.
     Right: the largest neglected part against the size of the elements, log-log, with the
     third-order remainder and the reading unit 0.001 mm.
@@ -246,7 +246,7 @@ def strip_plan_profile(strip, truth=None):
     profile.scatter(pts["X"], height, c=colour, s=14, zorder=3, label="points (strip)")
     profile.plot(centres[:, 0], -h0 - centres[:, 2], "k^-", ms=7, lw=0.8, label="centres")
     if truth is not None:
-        from .walkthrough import similarity_fit
+        from .numeric import similarity_fit
 
         index = {n: i for i, n in enumerate(truth.point_names)}
         rows = [index[n] for n in pts["point"]]

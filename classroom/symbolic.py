@@ -1,7 +1,7 @@
 """Helpers of the classroom notebooks: formulas as LaTeX, printed beside derived.
 
 The notebooks (``notebooks/02-...`` to ``08-...``) narrate; what they show is computed
-here (and in :mod:`jerie.walkthrough`), so that the tests reach it:
+here (and in :mod:`classroom.numeric`), so that the tests reach it:
 
 - :func:`source_tex`, :func:`printed_tex`: a printed formula as the transcription has it,
   made valid LaTeX (the ``$$`` breaks and ``\\tag`` of the seed text taken out);
@@ -22,9 +22,9 @@ import re
 import numpy as np
 import sympy as sp
 
-from . import errata
-from .printed import PRINTED
-from .symbols import UNKNOWNS, f, tex, x, x_star, y_star
+from derivations import errata
+from derivations.printed import PRINTED
+from derivations.symbols import UNKNOWNS, f, tex, x, x_star, y_star
 
 # ---------------------------------------------------------------------------------------
 # LaTeX
@@ -138,7 +138,7 @@ def compact(expr):
 
 def rotation_matrix_tex():
     """(7): ``M = R_z(kappa)^T R_y(phi) R_x(omega)`` written out, s = sin, c = cos."""
-    from .projection import rotation_matrix
+    from derivations.projection import rotation_matrix
 
     M = compact(rotation_matrix())
     return (r"M = R_z(\kappa)^T R_y(\phi) R_x(\omega) = " + sp.latex(M)
@@ -273,15 +273,15 @@ def verdict_table(keys):
 def agrees_with_printed(equation, part, derived):
     """True if the printed right-hand side of ``(equation, part)`` equals ``derived``
     identically (decided exactly, :func:`derivations.algebra.is_zero`)."""
-    from .algebra import is_zero
+    from derivations.algebra import is_zero
 
     return is_zero(sp.sympify(PRINTED[(equation, part)].rhs) - derived)
 
 
 def control_points_tex():
     """Section 4: the six points as (x*, y*, x) in terms of b_i and d, one a line."""
-    from .approximate import control_points
-    from .symbols import x as x_, x_star as xs_, y_star as ys_
+    from derivations.approximate import control_points
+    from derivations.symbols import x as x_, x_star as xs_, y_star as ys_
 
     lines = [r"\text{point " + str(i) + r":}\quad & " + tex(xs_) + " = " + tex(a) + r",\quad "
              + tex(ys_) + " = " + tex(b) + r",\quad " + tex(x_) + " = " + tex(c)
@@ -353,7 +353,7 @@ def appendix_comparison():
     the one before; ``holds`` whether the PRINTED line is true of every model point
     (:func:`derivations.reduction.holds`).
     """
-    from .reduction import appendix_steps, holds
+    from derivations.reduction import appendix_steps, holds
 
     steps = appendix_steps()
     out = []
@@ -378,7 +378,7 @@ def appendix_blocks():
 
 def inverse_checks():
     """(8)-(10) against (7)-(5): a list of (equation, inverse of, proved) rows."""
-    from .reduction import inverse_pairs, is_inverse
+    from derivations.reduction import inverse_pairs, is_inverse
 
     inverse_of = {"8": "(7)", "9": "(6)", "10": "(5)"}
     return [(eq, inverse_of[eq], is_inverse(fw, inv)) for eq, fw, inv in inverse_pairs()]
@@ -404,7 +404,7 @@ def second_order_parts():
     tuple of (sympy.Expr, sympy.Expr)
         ``(monomial, coefficient)``, the coefficient in x*, y*, x, f; zero terms left out.
     """
-    from .parallax import second_order_terms
+    from derivations.parallax import second_order_terms
 
     quad, _ = second_order_terms()
     poly = sp.Poly(sp.expand(quad), *UNKNOWNS)
@@ -541,7 +541,7 @@ def growth_with_size(sizes=(0.0025, 0.005, 0.01, 0.02, 0.04, 0.08), f_value=152.
 
 def coefficients_tex():
     """(14): the coefficient of each unknown, d p / d(unknown), one a line (LaTeX)."""
-    from .parallax import coefficients
+    from derivations.parallax import coefficients
 
     lines = [r"\frac{\partial p}{\partial " + tex(u) + "} = " + tex(c)
              for u, c in coefficients().items()]
@@ -554,8 +554,8 @@ def closing_error():
     Returns (n, w): the left null vector n of the design matrix (n A = 0) and the closing
     error w = n . p in the parallaxes p_1 .. p_6.
     """
-    from .approximate import flat_terrain_system, left_null_vector
-    from .symbols import PAR
+    from derivations.approximate import flat_terrain_system, left_null_vector
+    from derivations.symbols import PAR
 
     n = left_null_vector(flat_terrain_system())
     return n, sp.Add(*[c * p for c, p in zip(n, PAR)])
@@ -571,7 +571,7 @@ def normal_blocks():
     Returns (weighted, unweighted): the block of the normal matrix of (17) (weights 1/b_i),
     which does not depend on the b_i, and that of (16), every entry of which does.
     """
-    from .approximate import design_matrix, parallax_equations, weighted_system
+    from derivations.approximate import design_matrix, parallax_equations, weighted_system
 
     A17, _ = weighted_system()
     A16 = design_matrix(parallax_equations())

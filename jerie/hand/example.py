@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from .desk import DeskCalculator
-from .synthetic import SyntheticPair, synthetic_pair
+from ..synthetic import SyntheticPair, synthetic_pair
 
 SEED = 1955
 """The seed of the synthetic pair and strip."""
@@ -38,7 +38,7 @@ def worked_strip():
     them; the six points of the first model as control, their ground coordinates rounded
     to 1 mm. Returns (SyntheticStrip, observations, control).
     """
-    from .synthetic_strip import synthetic_strip
+    from ..synthetic_strip import synthetic_strip
 
     truth = synthetic_strip(n_photos=3, seed=SEED, relief=0.2, extra_points=3, f=F)
     observations = truth.observations.copy()
@@ -51,7 +51,7 @@ def worked_strip():
 
 
 def worked_example(arithmetic=None, method="mountain", tolerance=None, max_iterations=50):
-    """The worked example's forms (:func:`worked_strip`, a :class:`jerie.forms.Computation`)
+    """The worked example's forms (:func:`worked_strip`, a :class:`jerie.hand.forms.Computation`)
     in ``arithmetic`` (default: the desk calculator with its default settings)."""
     from .forms import strip_forms
 

@@ -2,7 +2,7 @@
 formula.
 
 The formulas are not written by hand. The computation runs once more through the same code
-(:func:`jerie.forms.pair_forms`, :func:`jerie.forms.strip_forms`) in a third arithmetic,
+(:func:`jerie.hand.forms.pair_forms`, :func:`jerie.hand.forms.strip_forms`) in a third arithmetic,
 :class:`Formulas`, whose numbers are :class:`Node` objects: each carries its float64 value
 and the expression it was computed by. A quantity written on a form becomes a cell; any
 later quantity computed from it refers to that cell. So the workbook holds, for every
@@ -232,7 +232,7 @@ class Formulas:
                           y, x)
 
     def solve(self, matrix, rhs):
-        """Gauss's elimination (:func:`jerie.desk.gauss_elimination`): every reduced
+        """Gauss's elimination (:func:`jerie.hand.desk.gauss_elimination`): every reduced
         coefficient a cell."""
         return gauss_elimination(matrix, rhs)
 

@@ -54,7 +54,7 @@ rounding half to even
     Stated assumption (the "computer's rule"); ``rounding`` takes any Decimal rounding mode.
 
 The effect of all this rounding on the results is derived, to first order and from the
-same code, by :func:`jerie.bound.rounding_bound`.
+same code, by :func:`jerie.hand.bound.rounding_bound`.
 """
 
 from __future__ import annotations
@@ -69,8 +69,8 @@ from decimal import Decimal
 import mpmath
 import numpy as np
 
-from . import arith
-from .errors import GeometryError
+from .. import arith
+from ..errors import GeometryError
 
 ANGLE_UNITS = ("sexagesimal", "centesimal", "radian")
 
@@ -509,7 +509,7 @@ class DeskCalculator:
                              np.asarray(value, dtype=object))
         return gauss_elimination(setting(matrix), setting(rhs))
 
-    # -- error bounds of single operations (used by jerie.bound.rounding_bound) -------
+    # -- error bounds of single operations (used by jerie.hand.bound.rounding_bound) -------
     def half_unit(self, kind):
         """Half a unit of the last written decimal of ``kind``, as a float in the unit of the
         formulas (radians for angles)."""

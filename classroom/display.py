@@ -2,7 +2,7 @@
 
 Every notebook starts with::
 
-    from jerie.display import setup_notebook, show_table
+    from classroom.display import setup_notebook, show_table
     setup_notebook()
 
 ``setup_notebook`` makes matplotlib figures carry a PDF (vector) copy beside the PNG, so
@@ -320,3 +320,13 @@ def setup_notebook(*, dpi: int = 110) -> None:
     # every figure that embeds them (the warnings would print on the handout's pages)
     import logging
     logging.getLogger("fontTools.ttLib.tables._h_e_a_d").setLevel(logging.ERROR)
+
+
+def show_form(form, desk=None, extra=3):
+    """Display a form in a notebook (HTML and LaTeX, via :func:`show_table`)."""
+    from jerie.hand.forms import display_frame
+
+    for frame in form.frames():
+        shown = display_frame(form, frame, desk, extra)
+        show_table(shown, caption=form.title if frame is form.frames()[0] else None,
+                   index=frame is form.body)

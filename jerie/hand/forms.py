@@ -4,8 +4,8 @@ A computer of the 1950s worked through printed forms: a row per point, a column 
 quantity, filled in from left to right and form after form (section 12). Here the forms are
 not laid out by hand. The computation runs once, through the same code as always
 (:func:`jerie.pair.orient_pair`, :func:`jerie.strip.form_strip`), in any arithmetic
-(float64, the desk calculator of :mod:`jerie.desk`, or the spreadsheet formulas of
-:mod:`jerie.sheet`), wrapped in a :class:`Recorder` that notes every quantity passing
+(float64, the desk calculator of :mod:`jerie.hand.desk`, or the spreadsheet formulas of
+:mod:`jerie.hand.sheet`), wrapped in a :class:`Recorder` that notes every quantity passing
 through :func:`jerie.arith.written` and every reading passing through
 :func:`jerie.arith.asarray`: its value, its kind, its name, and the step it belongs to.
 
@@ -31,9 +31,9 @@ forms:
 A form never holds one name twice: a quantity written again (the second picture's
 elements of (21)) begins a new form. Each form is a :class:`Form` holding pandas
 DataFrames (``head``: constants of the form, a row per quantity; ``body``: a row per
-point), shown with fixed decimals by :func:`show_form` and written to CSV by
-:func:`write_csv`. The built-in worked example is in :mod:`jerie.example`, the desk run
-beside float64 with the derived bound of their difference in :mod:`jerie.bound`.
+point), shown with fixed decimals by :func:`classroom.display.show_form` and written to CSV by
+:func:`write_csv`. The built-in worked example is in :mod:`jerie.hand.example`, the desk run
+beside float64 with the derived bound of their difference in :mod:`jerie.hand.bound`.
 """
 
 from __future__ import annotations
@@ -46,10 +46,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import arith
+from .. import arith
 from .desk import DeskCalculator
-from .pair import remaining_parallaxes
-from .parallax import ELEMENTS
+from ..pair import remaining_parallaxes
+from ..parallax import ELEMENTS
 
 ELEMENT_NAMES = {"omega": "ω", "phi": "φ", "kappa": "κ", "by_bx": "by/bx", "bz_bx": "bz/bx"}
 """The printed names of the five elements (:data:`jerie.parallax.ELEMENTS`)."""
@@ -485,8 +485,8 @@ def pair_forms(x, y, x_star, y_star, f, roles, points=None, method="mountain",
     roles : indices of the points 1..6 of section 4.
     points : point names (default 1, 2, ...).
     method : ``"mountain"`` (18) or ``"flat"`` (15): the methods a computer used.
-    arithmetic : None (float64), a :class:`jerie.desk.DeskCalculator`, or the formula
-        arithmetic of :mod:`jerie.sheet`.
+    arithmetic : None (float64), a :class:`jerie.hand.desk.DeskCalculator`, or the formula
+        arithmetic of :mod:`jerie.hand.sheet`.
     tolerance : stop when no y-parallax changes by more than this (mm); default
         :func:`default_tolerance`.
 
@@ -496,7 +496,7 @@ def pair_forms(x, y, x_star, y_star, f, roles, points=None, method="mountain",
         forms: ``Readings``, ``Parallaxes_0`` (p = y* - y), then per approximation k
         ``Approximation_k``, ``Elements_k`` and ``Reduction_k`` (the last the final one).
     """
-    from .pair import orient_pair
+    from ..pair import orient_pair
 
     n = len(np.asarray(x))
     points = [str(i + 1) for i in range(n)] if points is None else [str(p) for p in points]
@@ -547,7 +547,7 @@ def strip_forms(observations, f, control, method="mountain", arithmetic=None,
     later ones the common picture reduced, scale transfer (19), base components, model and
     strip coordinates; the projection centres; the strip coordinates of every point.
     """
-    from .strip import form_strip
+    from ..strip import form_strip
 
     with _Activated(arithmetic) as recorder:
         F = arith.asarray(float(f), "f")
@@ -628,7 +628,7 @@ def strip_forms(observations, f, control, method="mountain", arithmetic=None,
 DISPLAY_DECIMALS = {"coordinate": 3, "parallax": 3, "ratio": 6, "function": 5, "factor": 6,
                     "quotient": 7, "length": 3, "angle": 6, "element": 6, "input": 3}
 """Decimals shown for the float64 forms, per kind (the desk's decimals; angles and
-elements in radians); :func:`show_form` adds ``extra`` decimals to see beyond them."""
+elements in radians); :func:`classroom.display.show_form` adds ``extra`` decimals to see beyond them."""
 
 
 def _is_decimal(v):
@@ -694,16 +694,6 @@ def form_text(form, desk=None, extra=3) -> str:
         index = frame is form.body
         lines.append(shown.to_string(index=index))
     return "\n".join(lines)
-
-
-def show_form(form, desk=None, extra=3):
-    """Display a form in a notebook (HTML and LaTeX, via :func:`jerie.display.show_table`)."""
-    from .display import show_table
-
-    for frame in form.frames():
-        shown = display_frame(form, frame, desk, extra)
-        show_table(shown, caption=form.title if frame is form.frames()[0] else None,
-                   index=frame is form.body)
 
 
 def write_csv(computation, directory, extra=3) -> list:

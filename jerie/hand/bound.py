@@ -16,10 +16,10 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from . import arith
+from .. import arith
 from .desk import FUNCTIONS, DeskCalculator, gauss_elimination
 from .forms import ELEMENT_NAMES, default_tolerance
-from .parallax import ELEMENTS
+from ..parallax import ELEMENTS
 
 READINGS = ("x", "y", "x*", "y*")
 
@@ -417,7 +417,7 @@ def compare_strip(observations, f, control, desk=None, method="mountain", tolera
     """The strip in desk arithmetic beside float64 (converged to 1e-10 mm), with the
     first-order bound of the effect of the rounding (:func:`rounding_bound`, the probing
     run with the desk's stopping rule)."""
-    from .strip import form_strip
+    from ..strip import form_strip
 
     desk = DeskCalculator() if desk is None else desk
     tolerance = default_tolerance(desk) if tolerance is None else tolerance
@@ -455,7 +455,7 @@ def compare_pair(x, y, x_star, y_star, f, roles, desk=None, method="mountain",
     """One pair in desk arithmetic beside float64 (converged to 1e-10 mm), with the
     first-order bound of the effect of the rounding. The probing run makes exactly as many
     approximations as the desk run did."""
-    from .pair import orient_pair
+    from ..pair import orient_pair
 
     desk = DeskCalculator() if desk is None else desk
     tolerance = default_tolerance(desk) if tolerance is None else tolerance
