@@ -1,7 +1,8 @@
 """``python -m derivations [--json]``: the verification report of every printed formula.
 
-Prints the errata table (equation, part, what was checked, verdict, one-line reason), or with
-``--json`` a JSON list of the records of :func:`derivations.errata.records`.  Exit status 0
+Prints the errata table (equation, part, what was checked, verdict, one-line reason) and the
+count of records per verdict, or with ``--json`` a JSON list of the records of
+:func:`derivations.errata.records`.  Exit status 0
 when every derivation holds (a misprint found is a result, not a failure), 1 otherwise.
 """
 import argparse
@@ -9,7 +10,7 @@ import json
 import sys
 import time
 
-from .errata import records
+from .errata import VERDICTS, records, verdict_counts
 
 
 def _table(recs):
@@ -25,6 +26,13 @@ def _table(recs):
     return "\n".join(out)
 
 
+def summary(counts=None):
+    """The counts per verdict as one line: ``N records: a agrees, b misprint, ...``."""
+    counts = verdict_counts() if counts is None else counts
+    return f"{sum(counts.values())} records: " + ", ".join(f"{n} {v}" for v, n in
+                                                         counts.items())
+
+
 def main(argv=None):
     """Run the report; return the exit status."""
     ap = argparse.ArgumentParser(prog="python -m derivations", description=__doc__.split("\n")[0])
@@ -38,11 +46,10 @@ def main(argv=None):
         print(json.dumps(recs, indent=1, ensure_ascii=False))
     else:
         print(_table(recs))
-        counts = {v: sum(r["verdict"] == v for r in recs)
-                  for v in ("agrees", "misprint", "transcription", "ambiguous")}
+        counts = {v: sum(r["verdict"] == v for r in recs) for v in VERDICTS}
         print()
-        print(f"{len(recs)} formulas: " + ", ".join(f"{n} {v}" for v, n in counts.items()) +
-              f"; {sum(not r['holds'] for r in recs)} derivations failed; {elapsed:.1f} s")
+        print(summary(counts) + f"; {sum(not r['holds'] for r in recs)} derivations failed; "
+              f"{elapsed:.1f} s")
     return 0 if ok else 1
 
 

@@ -1,4 +1,4 @@
-"""The errata table: every printed formula held against its derivation.
+"""The errata table: every printed formula held against its derivation, and the evidence.
 
 Each check derives the formula afresh (from :mod:`projection`, :mod:`reduction`,
 :mod:`parallax`, :mod:`approximate`, :mod:`strip`, :mod:`conventions`), compares it with the
@@ -7,15 +7,27 @@ printed reading of :mod:`printed`, and carries a verdict:
 ``agrees``
     the printed formula is the derived one (decided exactly);
 ``misprint``
-    the formula as printed in the paper is wrong; a numerical counterexample is attached;
+    the printed formula is wrong, whoever set it, and the evidence in the text shows that
+    the fault is the print's, not the transcription's (``evidence`` says what it is); a
+    numerical counterexample is attached;
 ``transcription``
-    the seed text is garbled; the intended formula is clear and agrees;
-``ambiguous``
-    cannot be decided (the reason says why).
+    the transcription garbled a formula that was right: the intended formula is clear and
+    agrees;
+``undecided``
+    wrong in the text as we have it, but whether the print or the transcription made the
+    fault cannot be told from the text (``decide`` says what would decide it, e.g. a scan
+    of the printed page); a numerical counterexample is attached;
+``deviation``
+    the project departs on purpose from what the paper says: the reason, the derivation of
+    what each way gives, and ``test``, the test that shows the departure's effect on a
+    noise-free strip.
 
 The verdict is a judgement written here; the comparison is computed.  A record ``holds``
-when the two are consistent (agrees/transcription need equality, misprint needs a
-counterexample).  :func:`records` runs every check.
+when the two are consistent: agrees and transcription need equality; misprint and
+undecided a counterexample (to the reading, or for a garble read right, to the literal
+text) and their evidence or what would decide; deviation a difference between the paper's
+way and the project's, and its test.  :func:`records` runs every check;
+:func:`verdict_counts` and :func:`counts_table` count the verdicts without running them.
 """
 from dataclasses import dataclass, field
 from typing import Callable
@@ -34,7 +46,7 @@ from .symbols import (B, PAR, PP, UNKNOWNS, K, Omega, Phi, X, Y, Z, b, bx, by, b
                       bz_bx, d, f, k, kappa, omega, phi, tex, x, x1, x2, x3, x4, x5, x_star,
                       y, y1, y2, y3, y4, y5, y_star)
 
-VERDICTS = ("agrees", "misprint", "transcription", "ambiguous")
+VERDICTS = ("agrees", "misprint", "transcription", "undecided", "deviation")
 
 
 @dataclass
@@ -57,6 +69,9 @@ class Check:
     verdict: str
     reason: str
     run: Callable[[], Outcome] = field(repr=False)
+    evidence: str = ""
+    decide: str = ""
+    test: str = ""
 
 
 def _eq(lhs, rhs):
@@ -149,8 +164,11 @@ def _appendix(part):
         e = PRINTED[("A1", part)]
         if not rd.holds(der):
             raise AssertionError(f"derived appendix line {part} is false")
-        same = rd.holds(sp.Eq(e.lhs, e.rhs))
-        return Outcome(_eq(der.lhs, der.rhs), same, "symbolic (true of every model point)")
+        printed = sp.Eq(e.lhs, e.rhs, evaluate=False)
+        same = rd.same_step(printed, der) and rd.holds(printed)
+        return Outcome(_eq(der.lhs, der.rhs), same,
+                       "symbolic: the printed line is the derived step (both sides "
+                       "identical) and true of every model point")
     return run
 
 
@@ -349,6 +367,55 @@ def _base(part, idx, exact):
     return run
 
 
+def _section9(part):
+    def run():
+        d = st.base_from_ratios()
+        e = PRINTED[("section 9", part)]
+        ratio = {"by": by_bx, "bz": bz_bx}[part]
+        read = sp.sympify(e.rhs).xreplace({ratio: d[f"{part}_bx"], bx: d["bx"]})
+        same = is_zero(read - d[part]) and is_zero(d[part] - {"by": by, "bz": bz}[part])
+        return Outcome(r"\frac{" + part + r"}{bx}\ \text{of (12), (13)} = " +
+                       tex(d[f"{part}_bx"]) + r",\ bx\ \text{of (19)} = " + tex(d["bx"]) +
+                       r"\ \Rightarrow\ " + part + " = " + tex(d[part]), same,
+                       "symbolic: the ratios solved from (12), (13) for every model point")
+    return run
+
+
+def _section11():
+    from .printed import BX2, BY2, BZ2, STRIP
+    e = PRINTED[("section 11", "strip coordinates")]
+    third = sp.symbols("bx_3 by_3 bz_3", real=True)
+    bases = [(BX2[i], BY2[i], BZ2[i]) for i in range(2)] + [third]
+    m = st.strip_point(bases, sp.Matrix(STRIP))
+    read = sp.sympify(e.rhs).xreplace({X: m[0], Y: m[1], Z: m[2]})
+    same = equal(tuple(read), tuple(STRIP))
+    return Outcome(r"(X, Y, Z)\ \text{of (20) in model 3} = P_s - C_3,\ C_3 = b_1 + b_2"
+                   r"\ \Rightarrow\ " + tex(e.rhs) + " = " + tex(STRIP), same,
+                   "symbolic: (20) of the pictures of the third model of a strip")
+
+
+def _common_picture():
+    r = st.reduce_common_picture()
+    own = equal(r["8-10"], r["own"])
+    moved = equal(r["12-13"], r["displaced"])
+    if not (own and moved and r["needs x"]):
+        raise AssertionError("the reductions of the common picture are not as derived")
+    same = equal(r["own"], r["displaced"])
+    cx = counterexample(r["displaced"][1], r["own"][1])
+    return Outcome(r"(8){-}(10):\ x^{(3)}, y^{(3)} = \text{the picture at its centre } C;"
+                   r"\ (12), (13):\ x^{(1)}, y^{(1)} = \text{the picture at } C - (0, by, bz)"
+                   r"\text{, and (12) needs } x", same,
+                   "symbolic: (8)-(10) of (7), then (12), (13) of (4)", cx)
+
+
+def _control_heights():
+    r = st.three_heights_are_determined()
+    same = r["residuals zero"] and r["closing error"] != 0
+    return Outcome(r"3\ \text{heights: the exact solution leaves } v_i = 0\text{, so it solves "
+                   r"the normal equations};\ \text{a fourth: } v_4 \not\equiv 0\ "
+                   r"\text{(the closing error)}", same, "symbolic")
+
+
 def _pdef():
     e = PRINTED[("21", "p")]
     same = is_zero(e.rhs.xreplace({y_star3: y_star, y_2: y}) - (y_star - y))
@@ -359,6 +426,11 @@ def _pdef():
 M_ = "misprint"
 A_ = "agrees"
 T_ = "transcription"
+U_ = "undecided"
+D_ = "deviation"
+
+#: what decides a fault of the text that could be the print's or the transcription's
+SCAN = "a scan of the printed page"
 
 CHECKS = [
     Check("1", "x", "central projection onto the plane at distance f", A_,
@@ -381,12 +453,20 @@ CHECKS = [
           _stage("4", "x(3)", 3, 0)),
     Check("4", "x(3) via x(2)", "x(3) in terms of x(2)", A_, "Z/(Z - bz) = (1 - bz/Z)^-1",
           _via("4", "x(3) via x(2)", x3, x2, "ratio")),
-    Check("4", "y(3)", "projection of P - (bx, by, bz)", M_,
-          "printed Y - bz for Y - by (a wrong variable; appendix line A1.6 has Y - by; an OCR "
-          "slip cannot be excluded)", _stage("4", "y(3)", 3, 1)),
-    Check("4", "y(3) via y(2)", "y(3) in terms of y(2)", M_,
-          "printed (1 + bz/Z)^-1 for (1 - bz/Z)^-1 (a sign; the x line has it right)",
-          _via("4", "y(3) via y(2)", y3, y2, "ratio")),
+    Check("4", "y(3)", "projection of P - (bx, by, bz)", U_,
+          "printed Y - bz for Y - by: a wrong letter (the shift by moves y, bz does not)",
+          _stage("4", "y(3)", 3, 1),
+          decide="by and bz are both letters of the paper, (17) v_4 has the same pair swapped "
+          "the other way, and the transcription garbles the base's letters elsewhere ('hz', "
+          "'hr'' for bz, bx' in (21)); appendix line A1.6 "
+          "prints the same formula with Y - by, which shows what the author meant but not "
+          "whether the compositor or the OCR slipped in (4). Decided by " + SCAN + " of (4)."),
+    Check("4", "y(3) via y(2)", "y(3) in terms of y(2)", U_,
+          "printed (1 + bz/Z)^-1 for (1 - bz/Z)^-1: a sign",
+          _via("4", "y(3) via y(2)", y3, y2, "ratio"),
+          decide="the same factor is right on the x line of (4) and in appendix line A1.7, so "
+          "the author had it right; a sign is a fault a compositor and an OCR make alike, and "
+          "nothing in the text tells which made this one. Decided by " + SCAN + " of (4)."),
     Check("5", "x(4)", "ray mapped by Rx(omega), projected again", A_, "as derived",
           _map("5", "x(4)", pj.omega_map, (x3, y3), 0)),
     Check("5", "y(4)", "ray mapped by Rx(omega), projected again", A_, "as derived",
@@ -443,9 +523,12 @@ CHECKS = [
     Check("15", "assumption", "control points of section 4 with all b_i = b", T_,
           "garbled 'x - x* = b/y/ ... (for point 3-6) = d'; read x - x* = b, |y| = d for "
           "points 3-6", _assumption),
-    Check("15", "kappa", "least squares of (16) with b_i = b", T_,
-          "'f_1 + f_3' for p_1 + p_3 (f_i is no symbol of the paper; a garble of p, print or "
-          "OCR cannot be told)", _flat("kappa", kappa)),
+    Check("15", "kappa", "least squares of (16) with b_i = b", U_,
+          "'f_1 + f_3' for p_1 + p_3 (read p_1 + p_3: every sum of (15) is of the parallaxes)",
+          _flat("kappa", kappa),
+          decide="f is a letter of the paper (the principal distance), so f for p is a slip "
+          "a compositor can make as well as an OCR; the text cannot tell them apart. Decided "
+          "by " + SCAN + " of (15)."),
     Check("15", "phi", "least squares of (16) with b_i = b", A_, "exactly least squares",
           _flat("phi", phi)),
     Check("15", "omega", "least squares of (16) with b_i = b", A_, "exactly least squares",
@@ -470,15 +553,19 @@ CHECKS = [
     Check("17", "abbreviations", "k and K turn (16)/b_i into (17)", T_,
           "'d/f = kappa' and '1 + kappa^2 = kappa': the letters k and K came through as kappa; "
           "read k = d/f, K = 1 + k^2", _abbrev),
-    Check("17", "v_1", "(16)_1 / b_1 less P_1/b_1", T_,
-          "'F_4/b_1' for P_1/b_1 (F is no symbol of the paper; whether the print had P_4 "
-          "cannot be told)", _v17(1)),
+    Check("17", "v_1", "(16)_1 / b_1 less P_1/b_1", U_,
+          "'F_4/b_1' for P_1/b_1 (read P_1/b_1: each v_i has its own P_i/b_i)", _v17(1),
+          decide="F is no letter of the paper (a reading fault of P), but the index 4 for 1 "
+          "could be the print's as well as the OCR's. Decided by " + SCAN + " of (17)."),
     Check("17", "v_3", "(16)_3 / b_3 less P_3/b_3", T_, "'kappa omega' for K omega", _v17(3)),
     Check("17", "v_5", "(16)_5 / b_5 less P_5/b_5", T_, "'kappa omega' for K omega", _v17(5)),
     Check("17", "v_2", "(16)_2 / b_2 less P_2/b_2", A_, "as derived", _v17(2)),
-    Check("17", "v_4", "(16)_4 / b_4 less P_4/b_4", M_,
-          "printed k by/bx for k bz/bx (a wrong variable); 'kappa omega' for K omega is "
-          "transcription", _v17(4)),
+    Check("17", "v_4", "(16)_4 / b_4 less P_4/b_4", U_,
+          "printed k by/bx for k bz/bx: a wrong letter ((16)_4 has b_4 d/f bz/bx); 'kappa "
+          "omega' for K omega is transcription", _v17(4),
+          decide="by and bz are both letters of the paper, (4) y(3) has the same pair swapped "
+          "the other way, and the next term is by/bx, so a compositor and an OCR copying it "
+          "are alike plausible; (16)_4 as printed is right. Decided by " + SCAN + " of (17)."),
     Check("17", "v_6", "(16)_6 / b_6 less P_6/b_6", T_, "'kappa omega' for K omega", _v17(6)),
     Check("18a", "omega", "normal equations of (17), solved for omega", A_,
           "exactly the least-squares omega (with u of (18c) as derived)", _w18a),
@@ -486,9 +573,12 @@ CHECKS = [
           "'g_3' for b_3 (no g in the paper)", _w18b("omega_1")),
     Check("18b", "omega_2", "omega from points 2, 4, 6 alone", A_, "as derived",
           _w18b("omega_2")),
-    Check("18c", "u", "coefficient of omega in 2 v_1 - v_3 - v_5", M_,
-          "printed b_2, b_6 for b_3, b_5 (wrong indices; 'kappa' for K is transcription)",
-          _w18c("u")),
+    Check("18c", "u", "coefficient of omega in 2 v_1 - v_3 - v_5", U_,
+          "printed b_2, b_6 for b_3, b_5: wrong indices (u belongs to points 1, 3, 5, as "
+          "omega_1 of (18b) does); 'kappa' for K is transcription", _w18c("u"),
+          decide="the wrong indices are those of v, printed beside u (f/b_2 ... f/b_6): a slip "
+          "copying from the neighbouring formula, which a compositor and an OCR that writes "
+          "LaTeX both make; (18b) has 1, 3, 5 right. Decided by " + SCAN + " of (18c)."),
     Check("18c", "v", "coefficient of omega in 2 v_2 - v_4 - v_6", T_, "'kappa' for K",
           _w18c("v")),
     Check("18d", "i = 1, 2", "P_i/b_i less the omega term of (17)", A_, "as derived",
@@ -511,16 +601,54 @@ CHECKS = [
           _simple(("20", "X"), lambda: st.model_coordinates()[X])),
     Check("20", "Y", "(1) solved for Y", A_, "as derived",
           _simple(("20", "Y"), lambda: st.model_coordinates()[Y])),
-    Check("21", "v_i", "section 12: first-order depth change of a rotated model point", M_,
-          "relative sign of the Phi, Omega terms: with the senses fixed by (21) (phi, omega, "
-          "bx, by lines) the change is X Phi - Y Omega in depth (-X Phi + Y Omega in height)",
-          _absolute),
+    Check("section 9", "by", "by/bx of (12), (13) times bx of (19)", A_,
+          "the ratios that make (12), (13) exact for every point are the base's, and bx of "
+          "(19) is the base's, so by = (by/bx) bx is the base component of (4)",
+          _section9("by")),
+    Check("section 9", "bz", "bz/bx of (12), (13) times bx of (19)", A_,
+          "as for by: bz = (bz/bx) bx is the base component of (4)", _section9("bz")),
+    Check("section 11", "strip coordinates", "(20) of the third model plus the two bases "
+          "before it", A_, "a strip of dependent pairs: each picture in standard position "
+          "at its own centre, the centre of picture k the sum of the bases before it; (20) "
+          "of model k is referred to that centre, so adding the sum gives the strip "
+          "coordinates exactly", _section11),
+    Check("section 12", "common picture", "the second picture's measurements reduced for "
+          "the next model: (8)-(10), or (8, 9, 10, 12, 13) as printed", D_,
+          "the project reduces the common picture by (8)-(10) only. Section 12 says (8, 9, "
+          "10, 12, 13), but (12), (13) move the picture to its centre less (0, by, bz) of "
+          "the model before, so the next model would be referred to a displaced centre, and "
+          "(12) needs the abscissa x of the picture before, which the points new to the next "
+          "model do not have. (8)-(10) leave it in standard position at its own centre, "
+          "which is what (12), (13) and (20) of the next model assume", _common_picture,
+          test="tests/test_derivations_deviations.py::test_common_picture_reduced_by_8_to_10"
+          "_and_as_printed"),
+    Check("section 12", "control heights", "Phi, Omega, h0 from three control heights, and "
+          "from more", A_, "the project follows the paper: more than three heights by the "
+          "adjustment (least squares), three by the exact solution of their three "
+          "equations, which is the levelling the paper's graphical construction gives (the "
+          "model through three heights). With three the adjustment has no redundancy: v = 0 "
+          "whatever the heights, so a wrong height goes unnoticed; a fourth gives a closing "
+          "error", _control_heights),
+    Check("21", "v_i", "section 12: first-order depth change of a rotated model point", U_,
+          "the relative sign of the Phi and Omega terms is wrong: with the senses of Phi and "
+          "Omega fixed by (21) (by its phi, omega lines, and again by its bx, by lines) a "
+          "turned model point changes its depth by X Phi - Y Omega, its height by "
+          "-X Phi + Y Omega; the printed + X Phi + Y Omega has one sign for both. Which term "
+          "carries the fault depends on the reading of Delta Z: a depth (Z of (20)) puts it "
+          "on the Omega term, a height (the h of h0) on the Phi term", _absolute,
+          decide="one sign, in a line nothing else in section 12 checks; a compositor's and "
+          "an OCR's sign are alike. Decided by " + SCAN + " of section 12."),
     Check("21", "phi_1", "phi of M R^T, first order in all small angles", A_,
-          "exact when the picture's own elements are zero", _angle("phi_1")),
+          "by construction: the model rotation R is defined (derivations.strip."
+          "model_rotation) so that a picture with zero elements, as the first is, gets "
+          "phi = Phi exactly; what is checked is the series at any elements",
+          _angle("phi_1")),
     Check("21", "phi_2", "phi of M R^T, first order in all small angles", A_,
           "no second-order terms (kappa gets -Phi omega' at second order)", _angle("phi_2")),
     Check("21", "omega_1", "omega of M R^T, first order in all small angles", A_,
-          "exact when the picture's own elements are zero", _angle("omega_1")),
+          "by construction: the model rotation R is defined so that a picture with zero "
+          "elements, as the first is, gets omega = Omega exactly; what is checked is the "
+          "series at any elements", _angle("omega_1")),
     Check("21", "omega_2", "omega of M R^T, first order in all small angles", T_,
           "'Omega^2': the index 2 slipped onto Omega; omega_2' + Omega has no second-order "
           "terms", _angle("omega_2")),
@@ -529,19 +657,49 @@ CHECKS = [
           "drops bx' sin Phi sin Omega (second order: the 'secondary axis' remark)",
           _base("by", 1, False)),
     Check("21", "bz", "third component of R b', first order in Phi, Omega", M_,
-          "sign of bx' sin Phi (with it the bx, bz lines are no rotation: det cos 2 Phi); "
-          "'hz', 'hr'' garbled bz, bx'", _base("bz", 2, False)),
+          "two faults: the sign of bx' sin Phi (with it the bx and bz lines are no rotation: "
+          "det cos 2 Phi), and the missing - by' sin Omega, of first order in Omega (the by "
+          "line keeps bz' sin Omega, a term of the same size); 'hz', 'hr'' garbled bz, bx'",
+          _base("bz", 2, False),
+          evidence="the missing term is the print's: each base line of (21) is one plane "
+          "rotation in one angle (bx and bz in Phi, by in Omega), and the bz line has the "
+          "two-term form of the others, so the omission is the author's scheme, which "
+          "forgets that the Omega rotation moves bz too; a reading fault would not leave "
+          "the line in the form of its neighbours. The sign alone could be the OCR's (this "
+          "line's letters are garbled) and would be undecided."),
     Check("21", "p", "section 12: the parallaxes of the next pair", T_,
           "'Y*[3rd picture] - Y[2rd picture]' garbled: read p = y*(3rd) - y(2nd), the "
           "picture ordinates of (14)", _pdef),
 ] + [
-    Check("A1", part, f"appendix line {part}: true of every model point", A_,
+    Check("A1", part, f"appendix line {part}: the step claimed, and true", A_,
           {"1": "(3), (4)", "2": "line 1 inverted", "3": "(11) put in",
            "4": "multiplied out", "5 (12)": "x(1) grouped: (12)", "6": "(4)",
            "7": "line 6 times (1 - bz/Z)", "8": "(2)", "9": "line 8 solved for y(1)",
            "10 (13)": "(11) put in: (13)"}[part], _appendix(part))
     for part in ("1", "2", "3", "4", "5 (12)", "6", "7", "8", "9", "10 (13)")
 ]
+
+
+def _literal_counterexample(e):
+    """For a garble read right: a point where the literal text and the reading differ."""
+    if e.literal is None or isinstance(e.rhs, sp.Tuple):
+        return None
+    return counterexample(e.literal, e.rhs)
+
+
+def _consistent(c, out, e):
+    """Whether the verdict of check ``c`` fits what it computed (see the module docstring)."""
+    if c.verdict in ("agrees", "transcription"):
+        return out.equal
+    if c.verdict == "misprint":
+        return (not out.equal) and out.counterexample is not None and bool(c.evidence)
+    if c.verdict == "undecided":
+        wrong = (not out.equal and out.counterexample is not None) or \
+            (out.equal and out.counterexample is not None and e.literal is not None)
+        return wrong and bool(c.decide)
+    if c.verdict == "deviation":
+        return (not out.equal) and bool(c.test)
+    return False
 
 
 def _record(c):
@@ -551,15 +709,12 @@ def _record(c):
         error = None
     except Exception as exc:  # a derivation that does not go through is a failure
         out, error = Outcome("", False, "error"), f"{type(exc).__name__}: {exc}"
-    if c.verdict in ("agrees", "transcription"):
-        ok = out.equal
-    elif c.verdict == "misprint":
-        ok = (not out.equal) and out.counterexample is not None
-    else:
-        ok = True
-    ok = ok and error is None
+    if c.verdict == "undecided" and out.equal and error is None:
+        out.counterexample = _literal_counterexample(e)    # the text as we have it is wrong
+    ok = c.verdict in VERDICTS and _consistent(c, out, e) and error is None
     return {"equation": c.equation, "part": c.part, "verdict": c.verdict,
             "printed": e.latex(), "derived": out.derived, "reason": c.reason,
+            "evidence": c.evidence, "decide": c.decide, "test": c.test,
             "checked": c.checked, "source": e.source, "literal": e.literal_latex(),
             "method": out.method, "equal": out.equal, "holds": ok,
             "counterexample": out.counterexample, "error": error}
@@ -572,8 +727,8 @@ def records():
     -------
     list of dict
         keys ``equation, part, verdict, printed, derived, reason`` (LaTeX in printed and
-        derived) and ``checked, source, literal, method, equal, holds, counterexample,
-        error``.
+        derived), ``evidence`` (misprint), ``decide`` (undecided), ``test`` (deviation), and
+        ``checked, source, literal, method, equal, holds, counterexample, error``.
     """
     return [_record(c) for c in CHECKS]
 
@@ -582,3 +737,45 @@ def record(equation, part):
     """The record of one printed formula, e.g. ``record("18c", "u")``."""
     (c,) = [c for c in CHECKS if (c.equation, c.part) == (equation, part)]
     return _record(c)
+
+
+def verdict_counts(checks=None):
+    """How many records have each verdict (every verdict, in the order of VERDICTS).
+
+    Counted from the checks, without running them (:func:`records` derives them).
+    """
+    checks = CHECKS if checks is None else checks
+    counts = dict.fromkeys(VERDICTS, 0)
+    for c in checks:
+        counts[c.verdict] += 1
+    return counts
+
+
+#: what each verdict says, in a few words (the column of :func:`counts_table`)
+MEANING = {"agrees": "the printed formula is the derived one",
+           "misprint": "wrong in the print (the text shows it)",
+           "transcription": "garbled by the transcription; right in the print",
+           "undecided": "wrong in the text we have; print or transcription cannot be told",
+           "deviation": "the project departs from the paper on purpose"}
+
+
+def counts_table(checks=None):
+    """The verdicts counted, a row each: verdict, what it says, count, the formulas.
+
+    Returns
+    -------
+    pandas.DataFrame
+        columns ``verdict``, ``meaning``, ``records``, ``formulas`` (the equation and part
+        of each record, for every verdict but agrees), and a last row ``all``.
+    """
+    import pandas as pd
+
+    checks = CHECKS if checks is None else checks
+    rows = []
+    for v, n in verdict_counts(checks).items():
+        which = "" if v == "agrees" else "; ".join(
+            f"({c.equation}) {c.part}" if not c.equation.startswith("section") else
+            f"{c.equation}: {c.part}" for c in checks if c.verdict == v)
+        rows.append({"verdict": v, "meaning": MEANING[v], "records": n, "formulas": which})
+    rows.append({"verdict": "all", "meaning": "", "records": len(checks), "formulas": ""})
+    return pd.DataFrame(rows)

@@ -28,6 +28,10 @@ v_i, X_i, Y_i = sp.symbols("v_i X_i Y_i")
 y_star3, y_2 = sp.symbols("y^*_{(3)} y_{(2)}")
 Ys3, Y2 = sp.symbols("Y^*_{(3)} Y_{(2)}")
 vs = sp.symbols("v_1:7")
+#: section 11: the strip coordinates of a point of the third model, and the bases of the two
+#: models before it (bx_1, bx_2, ...)
+STRIP = sp.Tuple(*sp.symbols("X_s Y_s Z_s", real=True))
+BX2, BY2, BZ2 = (sp.symbols(f"{c}_1:3", real=True) for c in ("bx", "by", "bz"))
 
 
 @dataclass(frozen=True)
@@ -226,9 +230,23 @@ ENTRIES = [
             (PBAR[3] / b4 - PBAR[5] / b6) / (2 * k)),
     # (19)-(21), section 12 -------------------------------------------------------------
     Printed("19", "bx", r"bx = Z \cdot \frac{x - x^{(1)}}{f} \cdot", bx, Z * (x - x1) / f),
+    Printed("section 9", "by", "Computation of by and bz from calculated by/bx and bz/bx "
+            "ratios", by, by_bx * bx),
+    Printed("section 9", "bz", "Computation of by and bz from calculated by/bx and bz/bx "
+            "ratios", bz, bz_bx * bx),
     Printed("20", "Z", r"Z = bx \cdot \frac{f}{x - x^{(1)}}", Z, bx * f / (x - x1)),
     Printed("20", "X", r"X = \frac{x}{f}Z", X, x / f * Z),
     Printed("20", "Y", r"Y = -\frac{y}{f}Z", Y, -y / f * Z),
+    Printed("section 11", "strip coordinates", "The model coordinates in a uniform "
+            "strip-system ... are obtained from the model coordinates ... by the addition of "
+            "constants which correspond to the sum of base components bx, by and bz, of all "
+            "the preceding models", STRIP, sp.Tuple(X + BX2[0] + BX2[1], Y + BY2[0] + BY2[1],
+                                                    Z + BZ2[0] + BZ2[1])),
+    Printed("section 12", "common picture", "These, in turn, serve to correct the measuring "
+            "points of the second picture according to formulae (8, 9, 10, 12, 13)", None,
+            None),
+    Printed("section 12", "control heights", "or, if more than three control points are "
+            "given, by an adjustment in which each point is corrected as follows", None, None),
     Printed("21", "v_i", r"v_i = h_0 + X_i \Phi + Y_i \Omega - \Delta Z", v_i,
             h0 + X_i * Phi + Y_i * Omega - dZ),
     Printed("21", "phi_1", r"\phi_1 = \phi_1' + \Phi", phi_1, phi_1p + Phi),

@@ -74,6 +74,17 @@ def holds(equation):
     return equal(equation.lhs.xreplace(g), equation.rhs.xreplace(g))
 
 
+def same_step(printed, derived):
+    """Appendix 1: True if the printed line IS the derived step, not merely a true line.
+
+    Both sides are compared identically in the symbols the line is written in (x^(3),
+    x^(1), x, y^(3), y^(1), Y, Z, by, bz, by/bx, bz/bx, f), with no model point put in:
+    a line that is true of every model point but is another step (say (12) where the text
+    claims "(11) put in") is not the step.
+    """
+    return equal(printed.lhs, derived.lhs) and equal(printed.rhs, derived.rhs)
+
+
 def depth():
     """(11): the depth ``Z`` from x and x^(1), by eliminating X from (1) and (2).
 
