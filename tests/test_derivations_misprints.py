@@ -1,7 +1,9 @@
-"""Each claimed misprint: the printed form fails on numbers, the derived form holds.
+"""Each formula wrong in the text: the printed form fails on numbers, the derived form holds.
 
-The numbers come from an independent computation (numpy: the geometry itself, or a
-least-squares solver), not from the derivations package.
+The verdict is ``misprint`` where the text shows the fault is the print's, ``undecided``
+where print and transcription cannot be told apart; the numbers are the same either way.
+They come from an independent computation (numpy: the geometry itself, or a least-squares
+solver), not from the derivations package.
 """
 import numpy as np
 import pytest
@@ -12,19 +14,33 @@ from derivations.printed import PRINTED, X_i, Y_i, bx_p, by_p, bz_p
 from derivations.symbols import (K, PP, B, Omega, Phi, X, Y, Z, bx, by, bz, by_bx, bz_bx, dZ,
                                   f, h0, k, omega, y2)
 
-MISPRINTS = [("4", "y(3)"), ("4", "y(3) via y(2)"), ("17", "v_4"), ("18c", "u"),
-             ("21", "bz"), ("21", "v_i")]
+MISPRINTS = [("21", "bz")]
+#: wrong as the text reads them (the reading kept as printed): the numbers below
+UNDECIDED_READINGS = [("4", "y(3)"), ("4", "y(3) via y(2)"), ("17", "v_4"), ("18c", "u"),
+                      ("21", "v_i")]
+#: garbles read right; the literal text is wrong, the reading agrees
+UNDECIDED_LITERALS = [("15", "kappa"), ("17", "v_1")]
 
 
-def test_the_misprints_are_exactly_these():
-    found = [(c.equation, c.part) for c in errata.CHECKS if c.verdict == "misprint"]
-    assert sorted(found) == sorted(MISPRINTS)
+def test_the_misprints_and_undecided_are_exactly_these():
+    found = {v: sorted((c.equation, c.part) for c in errata.CHECKS if c.verdict == v)
+             for v in ("misprint", "undecided")}
+    assert found["misprint"] == sorted(MISPRINTS)
+    assert found["undecided"] == sorted(UNDECIDED_READINGS + UNDECIDED_LITERALS)
 
 
-@pytest.mark.parametrize("key", MISPRINTS)
+@pytest.mark.parametrize("key", MISPRINTS + UNDECIDED_READINGS)
 def test_record_has_a_counterexample(key):
     r = errata.record(*key)
     assert r["holds"] and not r["equal"]
+    cx = r["counterexample"]
+    assert abs(cx["printed"] - cx["derived"]) > 1e-6 * max(1, abs(cx["derived"]))
+
+
+@pytest.mark.parametrize("key", UNDECIDED_LITERALS)
+def test_garble_read_right_has_a_counterexample_to_the_literal(key):
+    r = errata.record(*key)
+    assert r["holds"] and r["equal"] and r["literal"]
     cx = r["counterexample"]
     assert abs(cx["printed"] - cx["derived"]) > 1e-6 * max(1, abs(cx["derived"]))
 
@@ -100,7 +116,7 @@ def test_18c_u():
     assert np.isclose(derived, truth, rtol=1e-10)
 
 
-def test_21_bz():
+def test_21_bz_sign():
     b = np.array([1.0, 0.0, -0.04])
     P_, W_ = 0.02, 0.0
     R = np.array([[1, 0, 0], [0, np.cos(W_), np.sin(W_)], [0, -np.sin(W_), np.cos(W_)]]) @ \
@@ -111,6 +127,20 @@ def test_21_bz():
     derived = float((bz_p * sp.cos(Phi) + bx_p * sp.sin(Phi) - by_p * sp.sin(Omega)).subs(s))
     assert abs(printed - truth) > 0.03
     assert abs(derived - truth) < 1e-12          # exact here (Omega = 0)
+
+
+def test_21_bz_missing_by_sin_omega():
+    """With the sign put right the printed line still misses - by' sin Omega (first order)."""
+    b = np.array([1.0, 0.06, -0.04])
+    P_, W_ = 0.0, 0.005
+    R = np.array([[1, 0, 0], [0, np.cos(W_), np.sin(W_)], [0, -np.sin(W_), np.cos(W_)]]) @ \
+        np.array([[np.cos(P_), 0, -np.sin(P_)], [0, 1, 0], [np.sin(P_), 0, np.cos(P_)]])
+    truth = (R @ b)[2]
+    sign_right = b[2] * np.cos(P_) + b[0] * np.sin(P_)
+    assert abs(sign_right - truth) == pytest.approx(b[1] * np.sin(W_), rel=0.05)
+    s = {bx_p: b[0], by_p: b[1], bz_p: b[2], Phi: P_, Omega: W_}
+    derived = float((bz_p * sp.cos(Phi) + bx_p * sp.sin(Phi) - by_p * sp.sin(Omega)).subs(s))
+    assert abs(derived - truth) < 0.01 * abs(b[1] * W_)      # second order: bz' W^2/2
 
 
 def test_21_bx_bz_lines_as_printed_are_no_rotation():

@@ -57,8 +57,11 @@ def test_each_derivation_holds(check, recs_in_process):
     r = recs_in_process[(check.equation, check.part)]
     assert r["error"] is None, r["error"]
     assert r["holds"], r
-    if r["verdict"] == "misprint":
-        assert not r["equal"] and r["counterexample"]
+    if r["verdict"] in ("misprint", "undecided"):
+        assert r["counterexample"]
+        assert r["evidence"] if r["verdict"] == "misprint" else r["decide"]
+    elif r["verdict"] == "deviation":
+        assert not r["equal"] and r["test"]
     else:
         assert r["equal"]
 
@@ -77,7 +80,9 @@ def test_main_exit_status_0(monkeypatch, capsys):
     monkeypatch.setattr(errata, "CHECKS", good)
     monkeypatch.setattr(main, "records", errata.records)
     assert main.main([]) == 0
-    assert "0 derivations failed" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "0 derivations failed" in out
+    assert "1 records: 1 agrees, 0 misprint, 0 transcription, 0 undecided, 0 deviation" in out
 
 
 def test_a_wrong_verdict_fails_the_report(monkeypatch):
