@@ -205,7 +205,7 @@ GROUPS = (
     ("Sections 3 to 7: the parallax equation and the approximate elements, (14)-(18)",
      {"14", "15", "16", "17", "18a", "18b", "18c", "18d", "18e"}),
     ("Sections 8 to 12 and Appendix 1, (19)-(21) and A1",
-     {"19", "20", "21", "A1"}),
+     {"19", "20", "21", "A1", "section 9", "section 11", "section 12"}),
 )
 
 
@@ -243,11 +243,11 @@ def verdict_counts():
     return counts
 
 
-def notable_records(verdicts=("misprint", "transcription")):
+def notable_records(verdicts=tuple(v for v in errata.VERDICTS if v != "agrees")):
     """The records (derived now) of every formula whose verdict is in ``verdicts``.
 
-    The formulas that agree are left out: deriving all 88 takes about 15 s
-    (``python -m derivations``); these take about 2 s.
+    The formulas that agree are left out by default: deriving every record takes a good
+    deal longer (``python -m derivations``).
     """
     return [errata.record(c.equation, c.part) for c in errata.CHECKS if c.verdict in verdicts]
 
@@ -290,7 +290,7 @@ def control_points_tex():
 
 
 def counterexample_table(records, points=False):
-    """The numerical counterexamples of the misprints among ``records``, as a DataFrame.
+    """The counterexamples of the misprints and undecided faults among ``records`` (DataFrame).
 
     Columns: ``eq.``, ``formula``, ``printed`` and ``derived`` (the values of the two
     formulas at the sample point) and, with ``points``, ``at`` (the exact rational sample
@@ -301,7 +301,7 @@ def counterexample_table(records, points=False):
     rows = []
     for r in records:
         cx = r.get("counterexample")
-        if r["verdict"] != "misprint" or not cx:
+        if r["verdict"] not in ("misprint", "undecided") or not cx:
             continue
         row = {"eq.": r["equation"], "formula": r["part"], "printed": cx["printed"],
                "derived": cx["derived"]}
@@ -312,13 +312,13 @@ def counterexample_table(records, points=False):
 
 
 def counterexample_points(records, width=70):
-    """The sample points of the counterexamples, one paragraph per misprint (text)."""
+    """The sample points of the counterexamples, one paragraph per fault (text)."""
     import textwrap
 
     out = []
     for r in records:
         cx = r.get("counterexample")
-        if r["verdict"] != "misprint" or not cx:
+        if r["verdict"] not in ("misprint", "undecided") or not cx:
             continue
         at = ", ".join(f"{k} = {v}" for k, v in sorted(cx["at"].items()))
         out.append(textwrap.fill(f"({r['equation']}) {r['part']}: {at}", width,
@@ -327,10 +327,16 @@ def counterexample_points(records, width=70):
 
 
 def reason(record, width=70):
-    """The verdict's reason of a record, wrapped to ``width`` characters (text)."""
+    """The verdict's reason of a record, wrapped to ``width`` characters (text), followed by
+    its evidence (misprint), what would decide it (undecided) or its test (deviation)."""
     import textwrap
 
-    return textwrap.fill(record["reason"], width)
+    out = [textwrap.fill(record["reason"], width)]
+    for key, head in (("evidence", "Evidence: "), ("decide", "Undecided: "),
+                      ("test", "Test: ")):
+        if record.get(key):
+            out.append(textwrap.fill(head + record[key], width))
+    return "\n".join(out)
 
 
 # ---------------------------------------------------------------------------------------
@@ -350,17 +356,20 @@ def appendix_comparison():
     """Appendix 1 line by line: (part, operation, printed LaTeX, derived LaTeX, holds).
 
     ``derived`` is the line as :func:`derivations.reduction.appendix_steps` derives it from
-    the one before; ``holds`` whether the PRINTED line is true of every model point
+    the one before; ``holds`` whether the PRINTED line is that step
+    (:func:`derivations.reduction.same_step`) and true of every model point
     (:func:`derivations.reduction.holds`).
     """
-    from derivations.reduction import appendix_steps, holds
+    from derivations.reduction import appendix_steps, holds, same_step
 
     steps = appendix_steps()
     out = []
     for part, eq in steps.items():
         e = PRINTED[("A1", part)]
         out.append((part, APPENDIX_OPERATIONS[part], printed_tex("A1", part),
-                    tex(eq.lhs) + " = " + tex(eq.rhs), holds(sp.Eq(e.lhs, e.rhs))))
+                    tex(eq.lhs) + " = " + tex(eq.rhs),
+                    holds(sp.Eq(e.lhs, e.rhs)) and same_step(sp.Eq(e.lhs, e.rhs, evaluate=False),
+                                                             eq)))
     return out
 
 

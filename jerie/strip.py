@@ -17,11 +17,14 @@ The procedure of section 12, for photographs 1, 2, ..., N in strip order:
    coordinates (section 11): model coordinates plus the sum of the bases of all preceding
    models.
 
-Choices where the paper is silent, and why (the noise-free tests prove them exact):
+One departure from the paper, and the choices where the paper is silent, and why (the
+noise-free tests prove them exact):
 
-* Which coordinates of the common picture enter the next model: x(3), y(3), the
-  measurements of picture k reduced by (8)-(10) only, with its final elements omega,
-  phi, kappa. They are the coordinates the picture would have in its standard
+* Which coordinates of the common picture enter the next model (a departure: section 12
+  corrects "the measuring points of the second picture according to formulae (8, 9, 10,
+  12, 13)"; the errata record it as a deviation): x(3), y(3), the measurements of picture
+  k reduced by (8)-(10) only, with its final elements omega, phi, kappa. They are the
+  coordinates the picture would have in its standard
   (unrotated) position at its OWN projection centre, with axes parallel to the strip
   system's: x(3) = f (X - C_x)/(Z - C_z), y(3) = -f (Y - C_y)/(Z - C_z), C the centre.
   Picture k+1 is then oriented against a picture in standard position at the origin of
@@ -29,7 +32,8 @@ Choices where the paper is silent, and why (the noise-free tests prove them exac
   the strip system (the dependent pairs' point: one system for all pictures), its base is
   measured from C_k, and its model coordinates are referred to C_k. (The x(1), y(1) of
   (12)-(13) would refer the next model to a virtual centre displaced from C_k by
-  (0, by, bz), and cannot be formed for points not measured on picture k-1.)
+  (0, by, bz), and cannot be formed for points not measured on picture k-1;
+  tests/test_derivations_deviations.py forms a model both ways.)
 * The base sums: the projection centre of picture k+1 is C_{k+1} = C_k + (bx, by, bz) of
   model k -> k+1, C_1 = 0; the strip coordinates of a point of model k -> k+1 are its
   model coordinates (20) plus C_k.

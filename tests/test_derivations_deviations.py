@@ -73,7 +73,8 @@ def test_common_picture_reduced_by_8_to_10_and_as_printed(strip):
     ours, known, base, _ = _second_model(truth, formed, printed=False)
     assert len(ours) >= 5
     assert np.abs(ours - known).max() < 1e-9 * truth.flying_height
-    assert np.abs(base - (formed.centres[2] - formed.centres[1])).max() < 1e-9 * truth.flying_height
+    centres = np.asarray(formed.centres)
+    assert np.abs(base - (centres[2] - centres[1])).max() < 1e-9 * truth.flying_height
     paper, known, base_p, new = _second_model(truth, formed, printed=True)
     # the next model referred to the centre less (0, by, bz) of the model before: metres off
     first = formed.models[0]

@@ -40,7 +40,7 @@ def test_compact_rotation_matrix_has_no_function_left():
 
 def test_comparison_tex_shows_the_reading_only_where_it_differs():
     agrees = errata.record("9", "x(4)")
-    misprint = errata.record("4", "y(3)")
+    misprint = errata.record("21", "bz")
     assert "read as" not in w.comparison_tex(agrees)
     t = w.comparison_tex(misprint)
     assert "printed:" in t and "read as:" in t and "derived:" in t and "misprint" in t
@@ -68,7 +68,7 @@ def test_notable_records_are_the_non_agreeing_ones_and_all_hold(notable):
 
 def test_counterexamples_differ(notable):
     t = w.counterexample_table(notable, points=True)
-    assert len(t) == w.verdict_counts()["misprint"]
+    assert len(t) == w.verdict_counts()["misprint"] + w.verdict_counts()["undecided"]
     assert (np.abs(t["printed"] - t["derived"]) > 1e-9).all()
     text = w.counterexample_points(notable)
     assert all(len(line) <= 70 for line in text.splitlines())
