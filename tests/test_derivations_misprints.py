@@ -116,11 +116,16 @@ def test_18c_u():
     assert np.isclose(derived, truth, rtol=1e-10)
 
 
+def _model_rotation(P_, W_):
+    """R = Rx(Omega)^T Ry(Phi)^T, written out (numpy)."""
+    return np.array([[1, 0, 0], [0, np.cos(W_), np.sin(W_)], [0, -np.sin(W_), np.cos(W_)]]) @ \
+        np.array([[np.cos(P_), 0, -np.sin(P_)], [0, 1, 0], [np.sin(P_), 0, np.cos(P_)]])
+
+
 def test_21_bz_sign():
     b = np.array([1.0, 0.0, -0.04])
     P_, W_ = 0.02, 0.0
-    R = np.array([[1, 0, 0], [0, np.cos(W_), np.sin(W_)], [0, -np.sin(W_), np.cos(W_)]]) @ \
-        np.array([[np.cos(P_), 0, -np.sin(P_)], [0, 1, 0], [np.sin(P_), 0, np.cos(P_)]])
+    R = _model_rotation(P_, W_)
     truth = (R @ b)[2]
     s = {bx_p: b[0], by_p: b[1], bz_p: b[2], Phi: P_, Omega: W_}
     printed = float(PRINTED[("21", "bz")].rhs.subs(s))
@@ -133,8 +138,7 @@ def test_21_bz_missing_by_sin_omega():
     """With the sign put right the printed line still misses - by' sin Omega (first order)."""
     b = np.array([1.0, 0.06, -0.04])
     P_, W_ = 0.0, 0.005
-    R = np.array([[1, 0, 0], [0, np.cos(W_), np.sin(W_)], [0, -np.sin(W_), np.cos(W_)]]) @ \
-        np.array([[np.cos(P_), 0, -np.sin(P_)], [0, 1, 0], [np.sin(P_), 0, np.cos(P_)]])
+    R = _model_rotation(P_, W_)
     truth = (R @ b)[2]
     sign_right = b[2] * np.cos(P_) + b[0] * np.sin(P_)
     assert abs(sign_right - truth) == pytest.approx(b[1] * np.sin(W_), rel=0.05)
@@ -152,8 +156,7 @@ def test_21_v_i():
     """The residual of a rotated model point vanishes with -Y Omega, not with +Y Omega."""
     Pt = np.array([0.5, 0.35, 1.8])
     P_, W_ = 1e-3, 2e-3
-    R = np.array([[1, 0, 0], [0, np.cos(W_), np.sin(W_)], [0, -np.sin(W_), np.cos(W_)]]) @ \
-        np.array([[np.cos(P_), 0, -np.sin(P_)], [0, 1, 0], [np.sin(P_), 0, np.cos(P_)]])
+    R = _model_rotation(P_, W_)
     control_depth = (R @ Pt)[2]                    # the levelled model, exactly
     s = {h0: 0, X_i: Pt[0], Y_i: Pt[1], X: Pt[0], Y: Pt[1], Phi: P_, Omega: W_,
          dZ: control_depth - Pt[2]}
