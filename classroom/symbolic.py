@@ -334,8 +334,9 @@ def reason(record, width=70):
     out = [textwrap.fill(record["reason"], width)]
     for key, head in (("evidence", "Evidence: "), ("decide", "Undecided: "),
                       ("test", "Test: ")):
-        if record.get(key):
-            out.append(textwrap.fill(head + record[key], width))
+        if record.get(key):                  # a test's node id broken after its "::"
+            out.append(textwrap.fill(head + record[key].replace("::", ":: "), width,
+                                     break_long_words=False, break_on_hyphens=False))
     return "\n".join(out)
 
 
