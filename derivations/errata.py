@@ -396,16 +396,16 @@ def _section11():
 
 def _common_picture():
     r = st.reduce_common_picture()
-    own = equal(r["8-10"], r["own"])
+    own = equal(r["8-10"], r["start"])
     moved = equal(r["12-13"], r["displaced"])
     if not (own and moved and r["needs x"]):
         raise AssertionError("the reductions of the common picture are not as derived")
     same = equal(r["own"], r["displaced"])
     cx = counterexample(r["displaced"][1], r["own"][1])
-    return Outcome(r"(8){-}(10):\ x^{(3)}, y^{(3)} = \text{the picture at its centre } C;"
-                   r"\ (12), (13):\ x^{(1)}, y^{(1)} = \text{the picture at } C - (0, by, bz)"
-                   r"\text{, and (12) needs } x", same,
-                   "symbolic: (8)-(10) of (7), then (12), (13) of (4)", cx)
+    return Outcome(r"(8){-}(10)\ \text{undo (5)-(7)}:\ x^{(3)}, y^{(3)} = \text{(4), the "
+                   r"picture at its centre } C;\ (12), (13):\ x^{(1)}, y^{(1)} = \text{the "
+                   r"picture at } C - (0, by, bz)\text{, and (12) needs } x", same,
+                   "symbolic: (8)-(10) of (5)-(7), then (12), (13) of (4)", cx)
 
 
 def _control_heights():

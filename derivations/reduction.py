@@ -4,6 +4,8 @@
 ray.  (11)-(13) are obtained by eliminating the model point from the shifted projections
 (1)-(4), with ``bz = (bz/bx) bx`` and ``by = (by/bx) bx`` so that the scale drops out.
 """
+from functools import lru_cache
+
 import sympy as sp
 
 from .algebra import equal
@@ -85,6 +87,7 @@ def same_step(printed, derived):
     return equal(printed.lhs, derived.lhs) and equal(printed.rhs, derived.rhs)
 
 
+@lru_cache(maxsize=None)
 def depth():
     """(11): the depth ``Z`` from x and x^(1), by eliminating X from (1) and (2).
 
@@ -99,6 +102,7 @@ def depth():
     return s[Z]
 
 
+@lru_cache(maxsize=None)
 def x1_from_x3():
     """(12): x^(1) from x^(3) and x, eliminating X, Z from (1), (2), (4).
 
@@ -113,6 +117,7 @@ def x1_from_x3():
     return sp.factor(s[x1].subs(bz, bz_bx * bx))
 
 
+@lru_cache(maxsize=None)
 def y1_from_y3():
     """(13): y^(1) from y^(3), x and x^(1), eliminating X, Y, Z from (1), (2), (4).
 

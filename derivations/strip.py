@@ -13,7 +13,8 @@ import sympy as sp
 
 from . import reduction as rd
 from .algebra import taylor
-from .projection import Rx, Ry, collinearity, point, project, rotation_matrix, shifted_picture
+from .projection import (Rx, Ry, kappa_map, omega_map, phi_map, point, project,
+                         rotation_matrix, shifted_picture)
 from .reduction import depth as _depth, ground_truth
 from .reduction import x1_from_x3 as _x1_from_x3, y1_from_y3 as _y1_from_y3
 from .symbols import (Omega, Phi, X, Y, Z, bx, by, by_bx, bz, bz_bx, dZ, f, h0, x, x1, x3,
@@ -229,7 +230,8 @@ def reduce_common_picture():
     """Section 12: the measurements of the common picture (the second of a dependent pair,
     at ``C = (bx, by, bz)``, turned by omega, phi, kappa) reduced two ways.
 
-    (8)-(10) undo the turn: the picture in standard position at its own centre C, which is
+    (8)-(10) undo the turn (5)-(7) of any picture point (x^(3), y^(3)); the measured (7) is
+    (5)-(7) of (4), the picture in standard position at its own centre C, so (8)-(10) give
     (4). (12), (13) applied to that then move it to ``C - (0, by, bz)``, the centre of
     (2); they need the abscissa x of the same point in the picture before, and by/bx,
     bz/bx of the model before.
@@ -237,19 +239,20 @@ def reduce_common_picture():
     Returns
     -------
     dict
-        ``"8-10"``: (x^(3), y^(3)) of the measured (7); ``"12-13"``: (x^(1), y^(1)) of
-        (4); ``"own"``, ``"displaced"``: the pictures at C and at C - (0, by, bz);
-        ``"needs x"``: whether (12) contains x.
+        ``"8-10"``: (8)-(10) of (5)-(7) of (x^(3), y^(3)); ``"start"``: (x^(3), y^(3));
+        ``"12-13"``: (x^(1), y^(1)) of (4); ``"own"``, ``"displaced"``: the pictures at C and
+        at C - (0, by, bz); ``"needs x"``: whether (12) contains x.
     """
-    xs, ys = collinearity()
-    u, v = rd.omega_inverse(*rd.phi_inverse(*rd.kappa_inverse(xs, ys)))
+    turned = kappa_map(*phi_map(*omega_map(x3, y3)))           # (5)-(7) of any picture
+    u, v = rd.omega_inverse(*rd.phi_inverse(*rd.kappa_inverse(*turned)))
     g = ground_truth()
     ratios = {by_bx: by / bx, bz_bx: bz / bx}
     u1 = _x1_from_x3().xreplace({x3: g[x3], x: g[x]}).xreplace(ratios)
     v1 = _y1_from_y3().xreplace({y3: g[y3], x: g[x], x1: u1}).xreplace(ratios)
     displaced = project(point() - sp.Matrix([bx, 0, 0]))
-    return {"8-10": (u, v), "12-13": (u1, v1), "own": shifted_picture(3),
-            "displaced": displaced, "needs x": x in _x1_from_x3().free_symbols}
+    return {"8-10": (u, v), "start": (x3, y3), "12-13": (u1, v1),
+            "own": shifted_picture(3), "displaced": displaced,
+            "needs x": x in _x1_from_x3().free_symbols}
 
 
 def height_coefficients():

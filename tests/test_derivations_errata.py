@@ -138,7 +138,7 @@ def test_section_11_without_the_sum_of_the_bases_fails():
 def test_common_picture_reductions():
     from derivations.algebra import equal
     r = st.reduce_common_picture()
-    assert equal(r["8-10"], r["own"])                 # (8)-(10): standard position at C
+    assert equal(r["8-10"], r["start"])               # (8)-(10) undo (5)-(7)
     assert equal(r["12-13"], r["displaced"])          # (12), (13): at C - (0, by, bz)
     assert not equal(r["own"], r["displaced"]) and r["needs x"]
 
