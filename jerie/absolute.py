@@ -138,24 +138,50 @@ class HeightAdjustment:
     v: object
 
 
-def check_height_geometry(X, Y):
+BAND = 0.05
+"""Control heights whose points (in plan) lie within a band narrower than this share of the
+model's extent count as on one line: Phi and Omega are then fixed no better than the
+heights' errors times the inverse of that share (20 times at 0.05) across the model."""
+
+
+def height_band(X, Y):
+    """The width of the narrowest band (in plan) holding the points (X, Y) (twice the
+    largest distance from the line fitting them best) and their extent (the largest
+    distance between two of them), per strip of a batch."""
+    P = np.stack([np.asarray(X, dtype=float), np.asarray(Y, dtype=float)], axis=-1)
+    centred = P - P.mean(axis=-2, keepdims=True)
+    _, _, vt = np.linalg.svd(centred, full_matrices=False)
+    across = np.abs(centred @ vt[..., -1, :][..., None])[..., 0]
+    width = 2 * across.max(axis=-1)
+    extent = np.linalg.norm(P[..., :, None, :] - P[..., None, :, :], axis=-1).max(axis=(-2, -1))
+    return width, extent
+
+
+def check_height_geometry(X, Y, extent=None):
     """Raise :class:`GeometryError` unless the control points determine Phi, Omega, h0:
-    three or more heights not on one straight line (in X, Y); for a batch, in every strip."""
+    three or more heights, and not within a narrow band about one line: the band (in plan)
+    must be at least :data:`BAND` times ``extent``, the extent of the model (metres;
+    default the control points' own extent); for a batch, in every strip. The error has
+    the attributes ``width`` and ``extent`` (m) when the band is too narrow."""
     n = np.shape(X)[-1]
     if n < 3:
         raise GeometryError(f"{n} control heights; Phi, Omega and h0 need three")
-    A = np.asarray(height_coefficients(np.asarray(X, dtype=float), np.asarray(Y, dtype=float)))
-    A = A - A.mean(axis=-2, keepdims=True) * [0.0, 1.0, 1.0]    # centred: a fair test
-    normal = np.swapaxes(A, -1, -2) @ A
-    scale = np.sqrt(np.diagonal(normal, axis1=-2, axis2=-1))
-    outer = scale[..., :, None] * scale[..., None, :]
-    if not (np.all(scale > 0) and np.all(np.linalg.det(normal / outer) > 1e-8)):
-        raise GeometryError("the control heights lie on one straight line; Phi and Omega "
-                            "need three not on a line")
+    width, own = height_band(X, Y)
+    extent = own if extent is None else np.asarray(extent, dtype=float)
+    if not np.all(width >= BAND * extent):
+        worst = np.unravel_index(np.argmin(np.nan_to_num(width / extent, nan=-1.0)),
+                                 np.shape(width)) if np.ndim(width) else ()
+        w, e = float(np.asarray(width)[worst]), float(np.asarray(extent)[worst])
+        error = GeometryError(f"the control heights lie within a band {w:.1f} m wide about "
+                              f"one straight line, narrower than {BAND:g} of the model's "
+                              f"extent ({e:.0f} m); Phi and Omega need three heights well "
+                              f"off a line")
+        error.width, error.extent = w, e
+        raise error
 
 
 @step("heights")
-def adjust_heights(X, Y, Z, H):
+def adjust_heights(X, Y, Z, H, extent=None):
     """Section 12: Phi, Omega and h0 from the heights H of control points.
 
     The correction equations v_i = h0 + X_i Phi - Y_i Omega - dZ_i, dZ_i = -H_i - Z_i
@@ -164,9 +190,10 @@ def adjust_heights(X, Y, Z, H):
     probable values (least squares). The sign of the Omega term is the one consistent with
     (20) and (21); the printed equation has +Y_i Omega (see the module docstring).
 
-    Returns a :class:`HeightAdjustment`.
+    ``extent`` the model's extent (m) for the test of the geometry
+    (:func:`check_height_geometry`). Returns a :class:`HeightAdjustment`.
     """
-    check_height_geometry(X, Y)
+    check_height_geometry(X, Y, extent)
     dZ = height_differences(Z, H)
     A = height_coefficients(X, Y)
     if np.shape(X)[-1] == 3:
@@ -283,7 +310,7 @@ def _largest(a, b):
 
 
 @step("heights")
-def level(X, Y, Z, H, exact=True, tolerance=1e-12, max_iterations=20):
+def level(X, Y, Z, H, exact=True, tolerance=1e-12, max_iterations=20, extent=None):
     """Section 12: Phi, Omega, h0 of the first model from the control heights H.
 
     ``X, Y, Z`` are the model coordinates (20) of the control points at the final scale,
@@ -297,11 +324,12 @@ def level(X, Y, Z, H, exact=True, tolerance=1e-12, max_iterations=20):
     increment is no smaller than the one before (section 3: "until no more improvements
     can be achieved by computation"), which is where a rounded arithmetic (the desk
     calculator's tables) leaves it; that increment is not added. In a batch every strip
-    ends on its own (its elements and adjustment kept from then on).
+    ends on its own (its elements and adjustment kept from then on). ``extent`` the
+    model's extent (m) for the test of the geometry (:func:`check_height_geometry`).
 
     Returns a :class:`Levelling`.
     """
-    adjustment = adjust_heights(X, Y, Z, H)
+    adjustment = adjust_heights(X, Y, Z, H, extent)
     Phi, Omega = adjustment.Phi, adjustment.Omega
     batch = np.shape(Z)[:-1]
     active = np.ones(batch, dtype=bool)
@@ -343,3 +371,49 @@ def _select(where, new, old):
         return np.where(w, a, b)
     return HeightAdjustment(*(pick(getattr(new, k), getattr(old, k))
                               for k in ("Phi", "Omega", "h0", "dZ", "v")))
+
+
+# --- the precision of the absolute orientation --------------------------------------------
+
+@dataclass
+class ControlResiduals:
+    """Residuals of control observations with their precision (per strip of a batch).
+
+    ``v`` the residuals (m), ``r_i`` their redundancy numbers, ``redundancy`` the number of
+    observations less the unknowns, ``sigma0`` the a-posteriori standard deviation of one
+    observation (m; NaN without redundancy).
+    """
+
+    v: np.ndarray
+    r_i: np.ndarray
+    redundancy: int
+    sigma0: np.ndarray
+
+
+def _residuals(v, r_i, unknowns):
+    v = np.asarray(v, dtype=float)
+    redundancy = v.shape[-1] - unknowns
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sigma0 = (np.sqrt(np.sum(v * v, axis=-1) / redundancy) if redundancy > 0
+                  else np.full(v.shape[:-1], np.nan))
+    return ControlResiduals(v, np.asarray(r_i, dtype=float), redundancy, sigma0)
+
+
+def height_residuals(X, Y, v):
+    """The residual heights v of the height adjustment (section 12) with their redundancy
+    numbers, the diagonal of I - A (A^T A)^-1 A^T, A the coefficients of h0, Phi, Omega at
+    the control points (X, Y): redundancy n - 3."""
+    A = np.asarray(height_coefficients(np.asarray(X, dtype=float), np.asarray(Y, dtype=float)))
+    At = np.swapaxes(A, -1, -2)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        hat = np.einsum("...ij,...ji->...i", A, np.linalg.solve(At @ A, At))
+    return _residuals(v, 1 - hat, 3)
+
+
+def distance_residuals(s, d, D):
+    """The residuals v = s d - D (m) of the scale from spatial distances, one unknown
+    (the scale s): redundancy numbers 1 - d_i^2 / sum d^2, redundancy (distances) - 1."""
+    d, D = np.asarray(d, dtype=float), np.asarray(D, dtype=float)
+    s = np.asarray(s, dtype=float)
+    v = (s[..., None] if np.ndim(s) else s) * d - D
+    return _residuals(v, 1 - d * d / np.sum(d * d, axis=-1, keepdims=True), 1)

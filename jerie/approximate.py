@@ -196,18 +196,25 @@ def normal_equations(x_reduced, y_reduced, b, p, f, weights=None):
     return normal / (scale[..., :, None] * scale[..., None, :]), absolute / scale[..., None], scale
 
 
-def check_geometry(normal):
-    """Raise :class:`GeometryError` unless the scaled normal matrix of (14) is regular.
+RCOND = 1e-5
+"""The smallest reciprocal condition number of the coefficients of (14) (columns scaled to
+unit length) at which the points fix the five elements: below it a reading error of 1
+micrometre can move an element by some 0.01 rad or more (a condition number of 10^5 on
+coefficients of some 100 mm per radian)."""
 
-    The test: its determinant (1 for orthogonal columns, 0 when they are dependent: fewer
-    than five useful points, all points on one line, zero bases b) must exceed 1e-10.
+
+def check_geometry(normal):
+    """Raise :class:`GeometryError` unless the scaled normal matrix of (14) is well
+    conditioned: the ratio of its smallest to its largest eigenvalue (the square of the
+    reciprocal condition number of the coefficients) must reach RCOND^2. Fewer than five
+    useful points, points within a narrow band about one line, zero bases b fail it.
     """
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-        det = np.linalg.det(normal)
-    if not np.all(det > 1e-10):
+        eigenvalues = np.linalg.eigvalsh(np.nan_to_num(normal))
+    if not np.all(eigenvalues[..., 0] >= RCOND**2 * eigenvalues[..., -1]):
         raise GeometryError("the points do not determine the five elements (degenerate "
-                            "geometry: fewer than five useful points, all on one line, "
-                            "or zero bases x - x*)")
+                            "geometry: fewer than five useful points, all within a narrow "
+                            "band about one line, or zero bases x - x*)")
 
 
 def least_squares(x_reduced, y_reduced, b, p, f, weights=None, check=False):

@@ -31,14 +31,11 @@ import numpy as np
 import pandas as pd
 
 from .errors import InputError, JerieWarning
+from .settings import NEEDED
 
 FORMAT_MM = 230.0
 """The side of the aerial photograph (mm): picture coordinates lie within +-FORMAT_MM/2 of
 the principal point, and values beyond a whole format are not millimetres."""
-
-NEEDED = {"general": 5, "flat": 6, "mountain": 6}
-"""The fewest points of a pair each method needs: five unknowns for the least squares of
-(14); the six points of section 4 for (15) and (18)."""
 
 
 @dataclass

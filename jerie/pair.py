@@ -23,19 +23,23 @@ Choices where the paper is silent, and why (the tests prove them on noise-free p
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import pandas as pd
 
 from . import arith
-from .approximate import (bases_and_d, flat_terrain_from_bases, least_squares,
+from .approximate import (RCOND, bases_and_d, flat_terrain_from_bases, least_squares,
                           mountain_terrain)
 from .arith import step
+from .blunders import ResidualTest, is_false_fixed_point, snoop
 from .errors import GeometryError, InputError
 from .parallax import ELEMENTS, Elements
+from .precision import (Precision, condition, estimation_matrix, pair_precision,
+                        parallax_jacobian, rigorous)
 from .reduction import Reduction, reduce
+from .settings import METHODS, Settings
 
-METHODS = ("flat", "mountain", "general")
 SIX_POINT_RULES = {"flat": flat_terrain_from_bases, "mountain": mountain_terrain}
 """The approximations of sections 6 and 7 from the six points of section 4: (15), (18)."""
 DIVERGED_MM = 1000.0
@@ -81,6 +85,56 @@ class PairResult:
     _elements_history: list
     _max_parallax_history: list
     steps: list = field(default_factory=list)
+    inputs: tuple | None = None
+    roles: object = None
+
+    @cached_property
+    def jacobian(self):
+        """The exact derivatives of the remaining y-parallaxes with respect to the final
+        elements (:func:`jerie.precision.parallax_jacobian`), batch + (points, 5)."""
+        return parallax_jacobian(*self._readings(), self.elements)
+
+    @cached_property
+    def precision(self) -> Precision:
+        """sigma0, the standard errors and correlations of the elements, the residuals
+        and their redundancy numbers (:mod:`jerie.precision`)."""
+        x, _, _, _, f = self._readings()
+        method = self.method if not callable(self.method) else "six-point rule"
+        B = estimation_matrix(method, x, self.reduction, f, self.roles)
+        return pair_precision(self.jacobian, B, self.parallaxes)
+
+    @cached_property
+    def rigorous(self):
+        """(Elements, remaining y-parallaxes) of the rigorous least-squares solution of the
+        same readings started from the final elements (:func:`jerie.precision.rigorous`)."""
+        return rigorous(*self._readings(), self.elements)
+
+    def _readings(self):
+        if self.inputs is None:
+            raise ValueError("the precision is computed for a float64 orientation")
+        return self.inputs
+
+    def assess(self, settings=None) -> "Assessment":
+        """Test the result as ``settings`` say (:class:`jerie.settings.Settings`): the
+        residuals for a blunder (data snooping), the end of the approximation for a false
+        fixed point, the remaining y-parallaxes against ``max_parallax``, and the
+        geometry. Returns an :class:`Assessment` (per model of a batch)."""
+        settings = settings or Settings()
+        precision = self.precision
+        test = snoop(precision.residuals, precision.redundancy_numbers,
+                     precision.redundancy, sigma=settings.sigma, sigma0=precision.sigma0,
+                     alpha=settings.alpha)
+        rigorous_elements, rigorous_parallaxes = self.rigorous
+        false = (is_false_fixed_point(self.parallaxes, rigorous_parallaxes, self.tolerance)
+                 & np.asarray(self.converged))
+        largest = np.abs(np.asarray(self.parallaxes, dtype=float)).max(axis=-1)
+        above = (np.zeros(largest.shape, dtype=bool) if settings.max_parallax is None
+                 else ~(largest <= settings.max_parallax))
+        x, _, x_star, _, _ = self._readings()
+        swapped = np.all(np.asarray(x, dtype=float) - np.asarray(x_star, dtype=float) < 0,
+                         axis=-1)
+        return Assessment(precision, test, false, rigorous_elements, rigorous_parallaxes,
+                          above, condition(self.jacobian), swapped)
 
     @property
     def accepted(self):
@@ -109,6 +163,100 @@ class PairResult:
             last = np.repeat(np.asarray(self.iterations).reshape(-1), n_iter)
             frame = frame[frame["iteration"].to_numpy() <= last].reset_index(drop=True)
         return frame
+
+
+@dataclass
+class Assessment:
+    """The tests of a pair's result (:meth:`PairResult.assess`), per model of a batch.
+
+    ``precision`` (:class:`jerie.precision.Precision`), ``test`` the data snooping of the
+    residuals (:class:`jerie.blunders.ResidualTest`), ``false_fixed_point`` where the
+    approximation settled on wrong elements (with the ``rigorous_elements`` and
+    ``rigorous_parallaxes`` that show it), ``above_limit`` a remaining y-parallax above
+    ``max_parallax``, ``condition`` the reciprocal condition number of the derivatives
+    (below :data:`RCOND`: the points do not fix the elements), ``swapped`` every base
+    x - x* negative (the pictures probably swapped).
+    """
+
+    precision: Precision
+    test: ResidualTest
+    false_fixed_point: np.ndarray
+    rigorous_elements: Elements
+    rigorous_parallaxes: np.ndarray
+    above_limit: np.ndarray
+    condition: np.ndarray
+    swapped: np.ndarray
+
+    @property
+    def weak_geometry(self):
+        """The points do not fix the five elements (per model)."""
+        return ~(np.asarray(self.condition) >= RCOND)
+
+    @property
+    def failed(self):
+        """Per model: a false fixed point, a rejected residual test, a remaining y-parallax
+        above the limit, or a weak geometry."""
+        return (np.asarray(self.false_fixed_point) | np.asarray(self.test.rejected)
+                | np.asarray(self.above_limit) | self.weak_geometry)
+
+    def reason(self, index=()):
+        """What failed for the model ``index`` of a batch: "weak geometry", "false fixed
+        point", "blunder", "above the limit", or None."""
+        for name, flags in (("weak geometry", self.weak_geometry),
+                            ("false fixed point", self.false_fixed_point),
+                            ("blunder", self.test.rejected),
+                            ("above the limit", self.above_limit)):
+            if bool(np.asarray(flags)[index]):
+                return name
+        return None
+
+
+def pair_failure(assessment, result, points, settings, index=()):
+    """The message (without the file) of a pair, or a model ``index`` of a batch, whose
+    assessment failed: what failed, the point, the test value and the critical value."""
+    p = np.asarray(result.parallaxes, dtype=float)[index]
+    worst = int(np.nanargmax(np.abs(p)))
+    reason = assessment.reason(index)
+    if reason == "weak geometry":
+        c = float(np.asarray(assessment.condition)[index])
+        return (f"the {len(points)} points do not fix the five elements: the derivatives of "
+                f"(14) have a reciprocal condition number of {c:.1e}, below {RCOND:g} (points "
+                f"within a narrow band about one line, or too few); spread them over the "
+                f"overlap")
+    if reason == "false fixed point":
+        q = np.asarray(assessment.rigorous_parallaxes, dtype=float)[index]
+        moved = np.abs(np.asarray(assessment.rigorous_elements.stack())[index]
+                       - np.asarray(result.elements.stack())[index]).max()
+        return (f"the approximation settled on a false fixed point: its remaining "
+                f"y-parallaxes (largest {p[worst]:.4f} mm, at point {points[worst]!r}) are "
+                f"not a least-squares residual; the rigorous solution of the same readings, "
+                f"started from its elements, leaves at most {np.abs(q).max():.4f} mm and "
+                f"moves an element by {moved:.3g} (rad or ratio); more points or the general "
+                f"method may help")
+    if reason == "blunder":
+        test = assessment.test
+        k = int(np.asarray(test.worst)[index])
+        value = abs(float(np.asarray(test.values)[index][k]))
+        critical = float(np.asarray(test.critical)[index] if np.ndim(test.critical)
+                         else test.critical)
+        sigma = float(np.asarray(test.sigma)[index] if np.ndim(test.sigma) else test.sigma)
+        statistic, which = (("|w|", "a-priori sigma") if test.statistic == "w"
+                            else ("|tau|", "sigma0"))
+        terms = (f"{statistic} = {value:.1f} > {critical:.2f}, alpha {test.alpha:g} for all "
+                 f"{len(points)} points, {which} {sigma:.4f} mm")
+        if not test.named:
+            return (f"the remaining y-parallaxes (largest {p[worst]:.4f} mm, at point "
+                    f"{points[worst]!r}) are too large for the reading precision ({terms}); "
+                    f"with one redundant reading the blunder cannot be located: a blunder "
+                    f"in one of the points, or wrong elements")
+        return (f"point {points[k]!r} is probably a blunder: its remaining y-parallax is "
+                f"{p[k]:.4f} mm ({terms})")
+    if reason == "above the limit":
+        return (f"the approximation settled, but the remaining y-parallax at point "
+                f"{points[worst]!r} is {p[worst]:.4f} mm, above --max-parallax "
+                f"{settings.max_parallax:g} mm: a blunder in the readings, or wrong elements "
+                f"at a false fixed point of the approximation")
+    return None
 
 
 def _gruber(array, roles):
@@ -213,7 +361,8 @@ def degenerate_geometry(x, y, x_star, y_star):
 
 @step(count="convergence test", scope="relative orientation")
 def orient_pair(x, y, x_star, y_star, f, method="general", roles=None, tolerance=1e-4,
-                max_iterations=50, keep_steps=False, max_parallax=None) -> PairResult:
+                max_iterations=50, keep_steps=False, max_parallax=None,
+                settings=None) -> PairResult:
     """Section 12: orient the new picture of a dependent pair by successive approximation.
 
     Parameters
@@ -236,6 +385,9 @@ def orient_pair(x, y, x_star, y_star, f, method="general", roles=None, tolerance
         larger remaining parallax is not accepted (``within_tolerance`` False): a blunder,
         or a false fixed point of the approximation (with six points the iteration can
         settle on wrong elements; tests/test_properties.py has one). None: not checked.
+        The statistical tests of the residuals are :meth:`PairResult.assess`.
+    settings : a :class:`jerie.settings.Settings`; if given, its method, tolerance,
+        max_iterations, max_parallax and keep_steps replace the arguments.
 
     Raises
     ------
@@ -246,6 +398,10 @@ def orient_pair(x, y, x_star, y_star, f, method="general", roles=None, tolerance
         The points do not determine the elements (:func:`degenerate_geometry` for the
         general method, :func:`check_six_points` for flat and mountain).
     """
+    if settings is not None:
+        method, tolerance, max_iterations = (settings.method, settings.tolerance,
+                                              settings.max_iterations)
+        max_parallax, keep_steps = settings.max_parallax, settings.keep_steps
     if not (callable(method) or method in METHODS):
         raise InputError(f"unknown method {method!r}: choose one of {', '.join(METHODS)}")
     if method != "general":
@@ -297,4 +453,5 @@ def orient_pair(x, y, x_star, y_star, f, method="general", roles=None, tolerance
                       converged=converged, iterations=iterations, method=method,
                       tolerance=tolerance, within_tolerance=np.asarray(within),
                       _elements_history=elements_history,
-                      _max_parallax_history=largest_history, steps=steps)
+                      _max_parallax_history=largest_history, steps=steps,
+                      inputs=(x, y, x_star, y_star, f) if float64 else None, roles=roles)

@@ -52,9 +52,11 @@ Choices where the paper is silent, and why (the noise-free tests prove them exac
 A batch of strips of one structure (the same photographs, points and control points; other
 readings and ground coordinates: ``form_strip(..., readings=, ground=)``) runs through the
 same functions, every quantity of a model carrying a leading axis over the strips, as
-:func:`jerie.pair.orient_pair` does for a batch of pairs; a strip whose model is not
-accepted is marked in :attr:`Strip.converged` and continues as a copy of a good one, so
-that the others are computed exactly as they would be alone.
+:func:`jerie.pair.orient_pair` does for a batch of pairs. A strip whose model is not
+accepted is marked failed (:attr:`Strip.converged` False, :attr:`Strip.reasons` says where
+and why) and its results are NaN; so that the others are computed exactly as they would be
+alone, the computation goes on for it with a good strip's readings, whose results are then
+blanked out (nothing of them is left in the failed strip's models).
 
 The strip system: origin at the projection centre of the first photograph; Z vertical,
 downward (the depth below that centre); X, Y horizontal, the X axis along the first
@@ -71,20 +73,20 @@ import numpy as np
 import pandas as pd
 
 from . import arith
-from .absolute import (Levelling, first_order_21, first_order_points, level, rotate_base,
+from .absolute import (ControlResiduals, Levelling, distance_residuals, first_order_21,
+                       first_order_points, height_band, height_residuals, level, rotate_base,
                        rotate_elements, rotate_points, scale_from_distances,
                        spatial_distances)
 from .arith import step, written
+from .blunders import Blunder, snoop
 from .errors import GeometryError, InputError, NotConverged
-from .pair import DIVERGED_MM, METHODS, PairResult, orient_pair
+from .pair import DIVERGED_MM, Assessment, PairResult, orient_pair, pair_failure
 from .points import assign_roles
 from .reduction import reduce_rotations
 from .scale import (base_components, model_coordinates, per_point, preceding_depth,
                     scale_transfer, strip_coordinates, sum_of_bases)
-
-LEVELLINGS = ("exact", "first-order")
-NEEDED = {"general": 5, "flat": 6, "mountain": 6}
-"""The fewest common points a model needs for each method."""
+from .settings import LEVELLINGS, METHODS, NEEDED, Settings
+from .wording import names, plural
 
 SYSTEM = ("strip coordinates in metres: origin at the projection centre of the first "
           "photograph; Z vertical, downward (depth below that centre); X and Y horizontal, "
@@ -101,7 +103,8 @@ class Model:
     levelling), ``bx, by, bz`` the base in the strip system (metres), ``X, Y, Z`` the strip
     coordinates of its points, ``transfer`` the positions (in ``points``) of the points
     that carried the scale from the preceding model, ``roles`` the six points of section 4
-    (positions in ``points``) for the flat and mountain methods.
+    (positions in ``points``) for the flat and mountain methods, ``assessment`` the tests
+    of its relative orientation (:meth:`jerie.pair.PairResult.assess`) when they were made.
     """
 
     left: int
@@ -116,18 +119,45 @@ class Model:
     Z: object
     transfer: np.ndarray
     roles: np.ndarray | None = None
+    assessment: Assessment | None = None
 
 
 @dataclass
 class FirstModel:
-    """The section 12 work on the first model: approximate bx, scale, levelling."""
+    """The section 12 work on the first model: approximate bx, scale, levelling.
+
+    ``control`` the positions (in the model's points) of the control points; the spatial
+    distances between every two of them in the model (at the approximate bx) and on the
+    ground; ``distances`` their residuals s d - D and ``heights`` the residual heights of
+    the last height adjustment, each with its sigma0 (:class:`jerie.absolute.
+    ControlResiduals`, float64 only).
+    """
 
     bx0: object
     scale: object
-    control: np.ndarray            # positions (in the model's points) of the control points
+    control: np.ndarray
     distances_model: object
     distances_ground: object
     levelling: Levelling | None
+    distances: ControlResiduals | None = None
+    heights: ControlResiduals | None = None
+
+
+@dataclass
+class _Run:
+    """What every model of one strip is computed with: the settings, the principal
+    distance, the names (for messages), and the warnings collected on the way."""
+
+    settings: Settings
+    f: object
+    source: str
+    control_source: str
+    photo_names: list
+    point_names: list
+    batch: bool
+    warnings: list
+    reasons: dict = field(default_factory=dict)
+    untested: list = field(default_factory=list)
 
 
 @dataclass
@@ -144,8 +174,10 @@ class Strip:
     A batch of strips (``form_strip(..., readings=..., ground=...)``): every array has a
     leading axis over the strips (``centres`` (S, N, 3), ``coordinates`` (S, n, 3), the
     models' bx ... (S,) and X, Y, Z (S, points), the pairs' elements ...); ``converged``
-    (S,) says which strips were formed, the others have NaN coordinates, centres, elements
-    and bases (their pairs hold another strip's values). The tables are for a single strip.
+    (S,) says which strips were formed; ``reasons`` (S,) why each failed one failed
+    (None for the others); the failed strips have NaN coordinates, centres, elements,
+    bases and NaN in their models' relative orientations. The tables are for a single
+    strip.
     """
 
     photo_names: list
@@ -164,6 +196,8 @@ class Strip:
     system: str = SYSTEM
     warnings: list = field(default_factory=list)
     converged: object = True
+    reasons: object = None
+    settings: Settings | None = None
 
     @property
     def batch(self):
@@ -322,7 +356,8 @@ def _common(photos, a, b):
 def form_strip(observations, f, control=None, method="general", tolerance=1e-4,
                max_iterations=50, levelling="exact", bx0=None, level_tolerance=1e-12,
                source="the photographs", control_source="the control",
-               max_parallax=None, keep_steps=False, readings=None, ground=None) -> Strip:
+               max_parallax=None, keep_steps=False, readings=None, ground=None,
+               settings=None) -> Strip:
     """Sections 11 and 12: orient a strip of photographs model after model.
 
     Parameters
@@ -357,11 +392,21 @@ def form_strip(observations, f, control=None, method="general", tolerance=1e-4,
         runs on all strips at once; a strip that fails (a model not accepted, the
         levelling not converged) is reported in ``Strip.converged`` with NaN results, the
         others are unaffected (a single strip raises :class:`NotConverged`).
+    settings : a :class:`jerie.settings.Settings`; if given, it replaces method, tolerance,
+        max_iterations, levelling, level_tolerance, max_parallax and keep_steps, and says
+        whether the residuals of every model and of the control are tested for blunders
+        (``check``; a failed test raises :class:`jerie.blunders.Blunder` for a single
+        strip, or marks the strip failed in a batch).
 
     Returns
     -------
     Strip
     """
+    if settings is None:
+        settings = Settings(method=method, tolerance=tolerance, max_iterations=max_iterations,
+                            levelling=levelling, level_tolerance=level_tolerance,
+                            max_parallax=max_parallax, keep_steps=keep_steps)
+    method, levelling = settings.method, settings.levelling
     if method not in METHODS:
         raise InputError(f"unknown method {method!r}: choose one of {', '.join(METHODS)}")
     if levelling not in LEVELLINGS:
@@ -385,21 +430,19 @@ def form_strip(observations, f, control=None, method="general", tolerance=1e-4,
 
     ground = _control(control, point_names, seen_on, photos, photo_names, control_source,
                       ground, np.shape(photos[0].x)[:-1])
-    run = dict(f=f, method=method, tolerance=tolerance, max_iterations=max_iterations,
-               source=source, photo_names=photo_names, max_parallax=max_parallax,
-               keep_steps=keep_steps)
+    run = _Run(settings=settings, f=f, source=source, control_source=control_source,
+               photo_names=photo_names, point_names=point_names, batch=batch,
+               warnings=warnings)
 
     # first model
-    model, first, e1, e2 = _first_model(photos, ground, bx0, levelling, level_tolerance,
-                                        control_source, **run)
+    model, first, e1, e2 = _first_model(photos, ground, bx0, run)
     ok = None
     if batch:
         ok = np.ones(np.shape(photos[0].x)[0], dtype=bool)
-        failed = _failed(model, first)
-        if failed.any():        # those strips become copies of a good one, and again
+        failed = _failed(model, first, run, 0)
+        if failed.any():        # those strips go on with a good one's readings, and again
             ok, photos, ground = _replace_failed(ok, failed, 0, photo_names, photos, ground)
-            model, first, e1, e2 = _first_model(photos, ground, bx0, levelling,
-                                                level_tolerance, control_source, **run)
+            model, first, e1, e2 = _first_model(photos, ground, bx0, run)
     origin = np.stack([written(model.bx * 0, "length", "C1 = 0")] * 3)      # C_1 = 0
     centres = [origin, sum_of_bases(origin, model.bx, model.by, model.bz)]
     elements = [e1, e2]
@@ -412,9 +455,9 @@ def form_strip(observations, f, control=None, method="general", tolerance=1e-4,
     # the following models
     for k in range(1, N - 1):
         model = _next_model(k, photos, elements[k], centres[k], models[k - 1], last_model,
-                            last_row, **run)
+                            last_row, run)
         if batch:
-            failed = _failed(model) & ok
+            failed = _failed(model, None, run, k) & ok
             if failed.any():
                 ok, photos, _ = _replace_failed(ok, failed, k, photo_names, photos)
                 donor = np.flatnonzero(ok)[0]
@@ -422,22 +465,30 @@ def form_strip(observations, f, control=None, method="general", tolerance=1e-4,
                 centres[k] = _copy(centres[k], ~ok, donor, axis=-1)
                 previous = replace(models[k - 1], Z=_copy(models[k - 1].Z, ~ok, donor))
                 model = _next_model(k, photos, elements[k], centres[k], previous,
-                                    last_model, last_row, **run)
+                                    last_model, last_row, run)
         models.append(model)
         centres.append(sum_of_bases(centres[k], model.bx, model.by, model.bz))
         elements.append(tuple(model.pair.elements[:3]))
         last_model[model.points] = k
         last_row[model.points] = np.arange(len(model.points))
 
+    if run.untested:
+        run.warnings.append(
+            f"{source}: {', '.join(run.untested)}: "
+            f"{'one redundant reading' if len(run.untested) == 1 else 'one redundant reading each'}"
+            f" (the six points of section 4): the remaining y-parallaxes cannot name a "
+            f"blunder, and without an a-priori sigma (--sigma) they are not tested")
     coordinates, counts = _mean_coordinates(models, len(point_names))
     omega, phi, kappa = (np.moveaxis(np.stack([np.asarray(e[i]) for e in elements]), 0, -1)
                          for i in range(3))
     strip = Strip(photo_names=photo_names, point_names=point_names, f=f, method=method,
-                  tolerance=tolerance, centres=np.moveaxis(np.stack(centres), (0, 1), (-2, -1)),
+                  tolerance=settings.tolerance,
+                  centres=np.moveaxis(np.stack(centres), (0, 1), (-2, -1)),
                   omega=omega, phi=phi, kappa=kappa, coordinates=coordinates, counts=counts,
-                  models=models, first=first, warnings=warnings)
+                  models=models, first=first, warnings=run.warnings, settings=settings)
     if batch:
         strip.converged = ok
+        strip.reasons = np.array([run.reasons.get(i) for i in range(len(ok))], dtype=object)
         if not ok.all():
             _blank(strip, ~ok)
     return strip
@@ -445,11 +496,28 @@ def form_strip(observations, f, control=None, method="general", tolerance=1e-4,
 
 # --- a batch of strips: the strips that fail -----------------------------------------------
 
-def _failed(model, first=None):
-    """The strips of a batch whose model (or the first model's levelling) is not accepted."""
-    failed = ~np.asarray(model.pair.accepted)
+def _failed(model, first, run, k):
+    """The strips of a batch whose model k (or the first model's levelling) is not
+    accepted, or fails the tests of the settings; each failure's reason is kept in
+    ``run.reasons`` (strip index -> text)."""
+    label = f"model {run.photo_names[k]}-{run.photo_names[k + 1]}"
+    causes = [(~np.asarray(model.pair.converged), "did not converge"),
+              (~np.asarray(model.pair.within_tolerance), "a remaining y-parallax above the "
+                                                         "limit")]
+    if model.assessment is not None:
+        a = model.assessment
+        causes += [(a.weak_geometry, "the points do not fix the five elements"),
+                   (np.asarray(a.false_fixed_point), "a false fixed point of the "
+                                                     "approximation"),
+                   (np.asarray(a.test.rejected), "a blunder in the readings")]
     if first is not None and first.levelling is not None:
-        failed = failed | ~np.asarray(first.levelling.converged)
+        causes.append((~np.asarray(first.levelling.converged), "the levelling did not "
+                                                               "converge"))
+    failed = np.zeros(np.shape(model.pair.converged), dtype=bool)
+    for flags, why in causes:
+        for i in np.flatnonzero(flags & ~failed):
+            run.reasons.setdefault(int(i), f"{label}: {why}")
+        failed = failed | flags
     return failed
 
 
@@ -484,6 +552,16 @@ def _blank(strip, bad):
     for m in strip.models:
         for name in ("bx", "by", "bz", "X", "Y", "Z"):
             setattr(m, name, _nan(getattr(m, name), bad))
+        pair = m.pair            # the relative orientation: nothing of the good strip's
+        pair.elements = type(pair.elements)(*(_nan(e, bad) for e in pair.elements))
+        pair.parallaxes = _nan(pair.parallaxes, bad)
+        pair.reduction = type(pair.reduction)(*(_nan(c, bad) for c in pair.reduction))
+        pair.converged = np.asarray(pair.converged) & ~bad
+        if pair.inputs is not None:         # the statistics: NaN, not the good strip's
+            pair.inputs = (*(_nan(a, bad) for a in pair.inputs[:4]), pair.inputs[4])
+        for name in ("jacobian", "precision", "rigorous"):
+            pair.__dict__.pop(name, None)
+        m.assessment = None
     first = strip.first
     first.bx0, first.scale = _nan(first.bx0, bad), _nan(first.scale, bad)
     lev = first.levelling
@@ -525,44 +603,61 @@ def _control(control, point_names, seen_on, photos, photo_names, control_source,
     return ground
 
 
-def _orient(k_left, k_right, x, y, x_star, y_star, f, method, tolerance, max_iterations,
-            source, photo_names, max_parallax, keep_steps, measured_left):
+def _orient(k_left, k_right, x, y, x_star, y_star, run, measured_left, points):
     """The relative orientation of one model, errors named by the model's photographs.
 
     ``measured_left`` (x, y) are the measured coordinates of the preceding picture: the
     six points of section 4 are found where they are pricked, on the principal verticals
     of the MEASURED pictures (the reduced x(3), y(3) lie off them by f tan phi and more).
+    With ``run.settings.check`` the result is tested (:meth:`jerie.pair.PairResult.assess`):
+    a single strip raises :class:`GeometryError` or :class:`jerie.blunders.Blunder` (or,
+    with ``accept_blunders``, adds a warning); a batch keeps the assessment for
+    :func:`_failed`. ``points`` the names of the model's points (for the messages).
+    Returns (PairResult, roles, Assessment or None).
     """
+    settings, source, photo_names = run.settings, run.source, run.photo_names
     label = f"model {photo_names[k_left]}-{photo_names[k_right]}"
+    model = (photo_names[k_left], photo_names[k_right])
     roles = None
-    if method != "general":         # a batch: the roles of the first strip (same structure)
+    if settings.method != "general":   # a batch: the roles of the first strip (same structure)
         roles = assign_roles(*(np.asarray(a, dtype=float).reshape(-1, np.shape(a)[-1])[0]
                                for a in (*measured_left, x_star, y_star)),
                              where=f"{source}: {label}")
     try:
-        pair = orient_pair(x, y, x_star, y_star, f, method=method, roles=roles,
-                           tolerance=tolerance, max_iterations=max_iterations,
-                           max_parallax=max_parallax, keep_steps=keep_steps)
+        pair = orient_pair(x, y, x_star, y_star, run.f, roles=roles, settings=settings)
     except GeometryError as error:
         raise GeometryError(f"{source}: {label}: {error}") from None
-    if np.ndim(pair.converged):
-        return pair, roles                   # a batch: the strips that fail are reported
+    assessment = (pair.assess(settings) if settings.check and pair.inputs is not None
+                  else None)
+    if run.batch:
+        return pair, roles, assessment       # a batch: the strips that fail are reported
     if not bool(pair.converged):
         largest = np.asarray(pair.history["max_abs_p"], dtype=float)
         runaway = not np.isfinite(largest[-1]) or largest[-1] > DIVERGED_MM
         how = "ran away (diverged)" if runaway else "did not converge"
         raise NotConverged(f"{source}: {label}: the approximation {how} in "
-                           f"{int(pair.iterations)} iterations; largest |p| (mm) in the last "
-                           f"iterations: {', '.join(f'{v:.3g}' for v in largest[-3:])}",
-                           pair, model=(photo_names[k_left], photo_names[k_right]))
-    if not bool(pair.within_tolerance):
+                           f"{plural(int(pair.iterations), 'iteration')}; largest |p| (mm) "
+                           f"in the last iterations: "
+                           f"{', '.join(f'{v:.3g}' for v in largest[-3:])}",
+                           pair, model=model)
+    if assessment is not None:
+        if assessment.reason() is not None:
+            message = f"{source}: {label}: " + pair_failure(assessment, pair, points, settings)
+            if assessment.reason() == "weak geometry":
+                raise GeometryError(message)
+            if not settings.accept_blunders:
+                raise Blunder(message, pair, model=model)
+            run.warnings.append(message + " (accepted: --accept-blunders)")
+        elif assessment.test.reason is not None:
+            run.untested.append(label)
+    elif not bool(pair.within_tolerance):
         p = np.asarray(pair.parallaxes, dtype=float)
         raise NotConverged(f"{source}: {label}: the approximation settled, but the largest "
                            f"remaining y-parallax is {p[np.argmax(np.abs(p))]:.4f} mm, above "
-                           f"the required {max_parallax:g} mm: a blunder in the readings, or "
-                           f"wrong elements at a false fixed point of the approximation",
-                           pair, model=(photo_names[k_left], photo_names[k_right]))
-    return pair, roles
+                           f"the required {settings.max_parallax:g} mm: a blunder in the "
+                           f"readings, or wrong elements at a false fixed point of the "
+                           f"approximation", pair, model=model)
+    return pair, roles, assessment
 
 
 def _check_common(k, photos, common, method, source, photo_names):
@@ -577,7 +672,7 @@ def _check_common(k, photos, common, method, source, photo_names):
     if best[0] >= needed:
         raise InputError(
             f"{source}: unknown photo order: photographs {a!r} and {b!r} follow each other "
-            f"in the file but have {len(common)} point(s) in common, while {a!r} and "
+            f"in the file but have {plural(len(common), 'point')} in common, while {a!r} and "
             f"{photo_names[best[1]]!r} have {best[0]}; the strip order is the order in which "
             f"photographs first appear in the file")
     if len(common) == 0:
@@ -585,23 +680,22 @@ def _check_common(k, photos, common, method, source, photo_names):
                          f"{a}-{b} needs at least {needed} measured on both (the {method} "
                          f"method), and the strip order is the order in which photographs "
                          f"first appear in the file")
-    raise InputError(f"{source}: model {a}-{b} has {len(common)} point(s) common to both "
-                     f"photographs; the {method} method needs at least {needed}")
+    raise InputError(f"{source}: model {a}-{b} has {plural(len(common), 'point')} common to "
+                     f"both photographs; the {method} method needs at least {needed}")
 
 
 @step("distances", scope="model")
-def _first_model(photos, ground, bx0, levelling, level_tolerance, control_source, f, method,
-                 tolerance, max_iterations, source, photo_names, max_parallax, keep_steps):
+def _first_model(photos, ground, bx0, run):
     """Section 12, the first model: relative orientation with picture 1 at zero, approximate
     bx, model coordinates (20), scale from spatial distances, final base, (20) again, then
     Phi, Omega, h0 and (21)."""
+    settings, f, photo_names = run.settings, run.f, run.photo_names
     common, il, ir = _common(photos, 0, 1)
-    _check_common(0, photos, common, method, source, photo_names)
+    _check_common(0, photos, common, settings.method, run.source, photo_names)
     left, right = photos[0], photos[1]
     x, y = left.x[..., il], left.y[..., il]            # picture 1: elements zero
-    pair, roles = _orient(0, 1, x, y, right.x[..., ir], right.y[..., ir], f, method, tolerance,
-                          max_iterations, source, photo_names, max_parallax, keep_steps,
-                          (x, y))
+    pair, roles, assessment = _orient(0, 1, x, y, right.x[..., ir], right.y[..., ir], run,
+                                      (x, y), [run.point_names[i] for i in common])
     x1 = pair.reduction.x1
     e = pair.elements
     zero = e.omega * 0
@@ -614,16 +708,18 @@ def _first_model(photos, ground, bx0, levelling, level_tolerance, control_source
         first.bx0 = bx0
         bx, by, bz = base_components(bx0, e.by_bx, e.bz_bx)
         X, Y, Z = model_coordinates(x, y, x1, bx, f)
-        return (Model(0, 1, common, pair, bx, by, bz, X, Y, Z, np.zeros(0, dtype=int), roles),
-                first, (zero, zero, zero), tuple(e[:3]))
+        return (Model(0, 1, common, pair, bx, by, bz, X, Y, Z, np.zeros(0, dtype=int), roles,
+                      assessment), first, (zero, zero, zero), tuple(e[:3]))
 
+    control_source = run.control_source
     control = np.flatnonzero(np.isfinite(ground[..., common, 0]).reshape(-1, len(common))
                              .all(axis=0))
     label = f"the first model {photo_names[0]}-{photo_names[1]}"
     if len(control) < 2:
-        raise InputError(f"{control_source}: {len(control)} control point(s) in {label} "
-                         f"(measured on both photographs); the scale from spatial distances "
-                         f"needs two, and Phi, Omega, h0 need three heights")
+        raise InputError(f"{control_source}: {plural(len(control), 'control point')} in "
+                         f"{label} (measured on both photographs); the scale from spatial "
+                         f"distances needs two, and Phi, Omega, h0 need three heights")
+    control_names = [run.point_names[common[i]] for i in control]
     G = ground[..., common[control], :]
     G_xyz = tuple(arith.asarray(G[..., i], ("X", "Y", "Z")[i]) for i in range(3))
     xc, yc, x1c = x[..., control], y[..., control], x1[..., control]
@@ -640,12 +736,17 @@ def _first_model(photos, ground, bx0, levelling, level_tolerance, control_source
     # renewed model coordinates, then Phi, Omega, h0
     X, Y, Z = model_coordinates(x, y, x1, bx, f)
     H = arith.asarray(G[..., 2], "H")
-    exact = levelling == "exact"
+    exact = settings.levelling == "exact"
+    extent = None
+    if arith.is_float64():                  # the model's extent in plan, for the geometry
+        extent = height_band(X, Y)[1]
     try:
         lev = level(X[..., control], Y[..., control], Z[..., control], H, exact=exact,
-                    tolerance=level_tolerance)
+                    tolerance=settings.level_tolerance, extent=extent)
     except GeometryError as error:
-        raise InputError(f"{control_source}: {label}: {error}") from None
+        message = str(error).replace("the control heights", "the control heights of "
+                                     + names(control_names), 1)
+        raise InputError(f"{control_source}: {label}: {message}") from None
     if exact:
         e1 = rotate_elements(lev.R, zero, zero, zero)
         e2 = rotate_elements(lev.R, e.omega, e.phi, e.kappa)
@@ -657,8 +758,77 @@ def _first_model(photos, ground, bx0, levelling, level_tolerance, control_source
         X, Y, Z = first_order_points(X, Y, Z, lev.Phi, lev.Omega)
     first = FirstModel(bx0=bx0, scale=s, control=control, distances_model=d,
                        distances_ground=D, levelling=lev)
-    return (Model(0, 1, common, pair, bx, by, bz, X, Y, Z, np.zeros(0, dtype=int), roles),
-            first, tuple(e1), tuple(e2))
+    if arith.is_float64():
+        first.distances = distance_residuals(s, d, D)
+        first.heights = height_residuals(X[..., control], Y[..., control], lev.adjustment.v)
+        if settings.check and not run.batch:
+            _test_control(first, control_names, label, run)
+    return (Model(0, 1, common, pair, bx, by, bz, X, Y, Z, np.zeros(0, dtype=int), roles,
+                  assessment), first, tuple(e1), tuple(e2))
+
+
+def _test_control(first, control_names, label, run):
+    """Data snooping of the control (a single strip): the residuals of the distances of the
+    scale and of the heights of the levelling. A rejected test raises
+    :class:`jerie.blunders.Blunder` naming the control point (or, with
+    ``accept_blunders``, adds a warning); a test the redundancy does not allow adds a
+    warning that blunders in that part of the control cannot be detected."""
+    settings, source = run.settings, run.control_source
+    found = []
+    n = len(control_names)
+    i, j = np.triu_indices(n, k=1)
+    distances = first.distances
+    test = snoop(distances.v, distances.r_i, distances.redundancy,
+                 sigma=settings.sigma_distance, sigma0=distances.sigma0,
+                 alpha=settings.alpha, what="control distance")
+    if test.reason is not None:
+        run.warnings.append(f"{source}: {label}: {test.reason}; a blunder in the plan "
+                            f"positions of the control cannot be detected")
+    elif test.rejected:
+        size = np.abs(np.nan_to_num(test.values))
+        score = np.bincount(i, size, n) + np.bincount(j, size, n)    # the common point
+        worst = int(np.argmax(score / np.maximum(np.bincount(i, None, n)
+                                                 + np.bincount(j, None, n), 1)))
+        k = int(test.worst)
+        found.append((float(size[k] / test.critical),
+                      f"{source}: {label}: control point {control_names[worst]!r} is "
+                      f"probably a blunder in its position: the model and the ground "
+                      f"distances to it disagree by up to "
+                      f"{np.abs(distances.v[(i == worst) | (j == worst)]).max():.2f} m "
+                      f"({_statistic(test)} = {size[k]:.1f} > {float(test.critical):.2f} for "
+                      f"the distance {control_names[i[k]]!r}-{control_names[j[k]]!r}; alpha "
+                      f"{test.alpha:g} for all {plural(len(size), 'distance')}, "
+                      f"{_sigma(test)} = {float(test.sigma):.3f} m)"))
+    heights = first.heights
+    test = snoop(heights.v, heights.r_i, heights.redundancy, sigma=settings.sigma_height,
+                 sigma0=heights.sigma0, alpha=settings.alpha, what="control height")
+    if test.reason is not None:
+        run.warnings.append(f"{source}: {label}: {test.reason}; a blunder in the control "
+                            f"heights cannot be detected"
+                            + ("" if test.named or heights.redundancy < 1 else
+                               " or named"))
+    elif test.rejected:
+        k = int(test.worst)
+        value = abs(float(test.values[k]))
+        found.append((value / float(test.critical),
+                      f"{source}: {label}: control point {control_names[k]!r} is probably a "
+                      f"blunder in its height: residual {heights.v[k]:.2f} m "
+                      f"({_statistic(test)} = {value:.1f} > {float(test.critical):.2f}; "
+                      f"alpha {test.alpha:g} for all {plural(n, 'height')}, "
+                      f"{_sigma(test)} = {float(test.sigma):.3f} m)"))
+    if found:
+        message = max(found)[1]
+        if not settings.accept_blunders:
+            raise Blunder(message)
+        run.warnings.append(message + " (accepted: --accept-blunders)")
+
+
+def _statistic(test):
+    return "|w|" if test.statistic == "w" else "|tau|"
+
+
+def _sigma(test):
+    return "a-priori sigma" if test.statistic == "w" else "sigma0"
 
 
 @step("distances", scope="approximate bx")
@@ -688,19 +858,18 @@ def approximate_bx(x, y, x1, ground, f):
 
 
 @step(scope="model")
-def _next_model(k, photos, elements, centre, previous, last_model, last_row, f, method,
-                tolerance, max_iterations, source, photo_names, max_parallax, keep_steps):
+def _next_model(k, photos, elements, centre, previous, last_model, last_row, run):
     """Section 12, model k -> k+1: the common picture k reduced by (8)-(10) with its final
     elements, picture k+1 oriented against it, scale transfer (19), (20), section 11."""
+    f, source, photo_names = run.f, run.source, run.photo_names
     common, il, ir = _common(photos, k, k + 1)
-    _check_common(k, photos, common, method, source, photo_names)
+    _check_common(k, photos, common, run.settings.method, source, photo_names)
     left, right = photos[k], photos[k + 1]
     x, y = left.x[..., il], left.y[..., il]
     omega, phi, kappa = (per_point(e, x) for e in elements)
     x3, y3 = reduce_rotations(x, y, omega, phi, kappa, f)[4:]
-    pair, roles = _orient(k, k + 1, x3, y3, right.x[..., ir], right.y[..., ir], f, method,
-                          tolerance, max_iterations, source, photo_names, max_parallax,
-                          keep_steps, (x, y))
+    pair, roles, assessment = _orient(k, k + 1, x3, y3, right.x[..., ir], right.y[..., ir],
+                                      run, (x, y), [run.point_names[i] for i in common])
     x1 = pair.reduction.x1
     transfer = np.flatnonzero(last_model[common] == k - 1)
     if len(transfer) == 0:
@@ -714,7 +883,7 @@ def _next_model(k, photos, elements, centre, previous, last_model, last_row, f, 
     e = pair.elements
     bx, by, bz = base_components(bx, e.by_bx, e.bz_bx)
     X, Y, Z = strip_coordinates(*model_coordinates(x3, y3, x1, bx, f), centre)
-    return Model(k, k + 1, common, pair, bx, by, bz, X, Y, Z, transfer, roles)
+    return Model(k, k + 1, common, pair, bx, by, bz, X, Y, Z, transfer, roles, assessment)
 
 
 @step("mean")

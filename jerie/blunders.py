@@ -1,0 +1,164 @@
+"""Blunders and false fixed points: tests of the residuals of an adjustment.
+
+Data snooping in Baarda's sense: each residual v_i divided by its own standard deviation,
+
+    w_i   = v_i / (sigma  sqrt(r_i))     sigma the a-priori precision (normal, N(0, 1)),
+    tau_i = v_i / (sigma0 sqrt(r_i))     sigma0 a posteriori (Pope's tau distribution),
+
+r_i the redundancy number of the point (the diagonal of Q_vv). The point with the largest
+|w| (|tau|) is the one most likely to hold a blunder; it is named when its test value
+exceeds the critical value of a two-sided test at the false-alarm probability ``alpha``
+for all n points together (Bonferroni: alpha/n for each), from scipy.stats: the normal
+quantile for w, and for tau
+
+    tau_c = t_c sqrt(r) / sqrt(r - 1 + t_c^2),   t_c the Student quantile with r - 1
+                                                degrees of freedom,
+
+r the redundancy. The limit so grows slowly with the number of points (3.9 for 10 points,
+5.3 for 10,000 at alpha = 0.001), so that noise alone passes at any point count, and it is
+in units of the precision the residuals themselves show.
+
+What the redundancy allows:
+
+* r = 0 (five points for five elements; three control heights for Phi, Omega, h0): the
+  residuals are zero whatever the readings; a blunder cannot be detected.
+* r = 1 (the six points of section 4; four control heights): all standardized residuals
+  are equal in size, so a blunder can be detected but not located; and sigma0 rests on the
+  residuals themselves, so only an a-priori sigma can test them (tau would be 1 always).
+* r >= 2: a single blunder is detected and named.
+
+The false fixed point of the approximation (found by the property tests: with exactly six
+points the successive approximation of section 12 can settle on wrong elements, its
+increments from (14) zero although the remaining y-parallaxes are not a least-squares
+residual) is caught without any sigma: the rigorous least-squares solution of the same
+y-parallax equations (:func:`jerie.precision.rigorous`, exact derivatives of the reduction),
+started from the approximation's elements, would move the elements and leave far smaller
+y-parallaxes. At an honest end of the approximation it moves them by a fraction of their
+standard errors (the approximation is a least-squares solution with approximate
+derivatives) and leaves nearly the same sum of squares: measured, at least a quarter of it
+for the flat method, nine tenths for the general and mountain methods, on noisy six-point
+pairs; at the known false fixed point 1e-24 of it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import JerieError
+from .settings import ALPHA
+
+TESTABLE = 1e-3
+"""A redundancy number below this: the point is (nearly) not controlled by the others, and
+its residual is not tested."""
+FALSE_FIXED_POINT_RATIO = 0.01
+"""A false fixed point: the rigorous solution leaves less than this share of the sum of
+squared remaining y-parallaxes (its rms a tenth of the approximation's or less) ..."""
+FALSE_FIXED_POINT_TOLERANCES = 10
+"""... and changes a y-parallax by more than this many tolerances of the approximation."""
+
+
+class Blunder(JerieError):
+    """A result that fails a blunder test (a reading, a control point, or a false fixed
+    point of the approximation): exit status 3 on the command line. ``result`` what was
+    computed, ``model`` the photographs of a strip's model (or None)."""
+
+    exit_status = 3
+
+    def __init__(self, message, result=None, model=None):
+        super().__init__(message)
+        self.result = result
+        self.model = model
+
+
+def critical_value(alpha, n, redundancy=None):
+    """The critical value of the largest of n standardized residuals, two-sided, at the
+    false-alarm probability ``alpha`` for all n together (alpha/n each): the normal
+    quantile (a-priori sigma, ``redundancy`` None) or the tau quantile (a-posteriori
+    sigma0 with ``redundancy`` r >= 2). Arrays broadcast."""
+    from scipy import stats            # imported here: it is slow to load
+
+    a = alpha / (2 * np.asarray(n, dtype=float))
+    if redundancy is None:
+        return stats.norm.isf(a)
+    r = np.asarray(redundancy, dtype=float)
+    t = stats.t.isf(a, r - 1)
+    return t * np.sqrt(r) / np.sqrt(r - 1 + t * t)
+
+
+@dataclass
+class ResidualTest:
+    """The outcome of data snooping (batched over models along leading axes).
+
+    ``statistic`` ``"w"`` (a-priori sigma), ``"tau"`` (a-posteriori sigma0) or None (no
+    test possible: ``reason`` says why); ``values`` the standardized residuals (NaN for
+    points not controlled by the others); ``critical`` the critical value; ``alpha`` the
+    false-alarm probability; ``sigma`` the sigma used; ``worst`` the point with the largest
+    |value|; ``rejected`` whether it exceeds the critical value; ``named`` whether the
+    redundancy allows naming it (r >= 2).
+    """
+
+    statistic: str | None
+    values: np.ndarray
+    critical: object
+    alpha: float
+    sigma: object
+    worst: np.ndarray
+    rejected: np.ndarray
+    named: bool
+    reason: str | None = None
+
+
+def snoop(v, r_i, redundancy, sigma=None, sigma0=None, alpha=ALPHA, what="reading"):
+    """Data snooping of the residuals ``v`` with redundancy numbers ``r_i`` (observations
+    along the last axis): see the module docstring. ``sigma`` a-priori (a number), else
+    ``sigma0`` (per model) a posteriori. Returns a :class:`ResidualTest`."""
+    v, r_i = np.asarray(v, dtype=float), np.asarray(r_i, dtype=float)
+    batch = v.shape[:-1]
+    testable = r_i >= TESTABLE
+    count = np.maximum(testable.sum(axis=-1), 1)
+    none = np.zeros(batch, dtype=bool)
+    worst0 = np.zeros(batch, dtype=int)
+    if redundancy < 1:
+        return ResidualTest(None, np.full(v.shape, np.nan), np.nan, alpha, np.nan, worst0,
+                            none, False, f"no redundant {what}: a blunder cannot be detected")
+    if sigma is None and redundancy < 2:
+        return ResidualTest(None, np.full(v.shape, np.nan), np.nan, alpha, sigma0, worst0,
+                            none, False,
+                            f"one redundant {what}: the residuals alone cannot be tested "
+                            f"(sigma0 comes from them); an a-priori sigma can test them")
+    s = sigma if sigma is not None else np.asarray(sigma0, dtype=float)[..., None]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        values = np.where(testable, v / (s * np.sqrt(np.where(testable, r_i, 1.0))), np.nan)
+    if sigma is None:
+        critical = critical_value(alpha, count, redundancy)
+    else:
+        critical = critical_value(alpha, count)
+    size = np.nan_to_num(np.abs(values), nan=-1.0)
+    worst = np.argmax(size, axis=-1)
+    largest = np.take_along_axis(size, worst[..., None], -1)[..., 0]
+    return ResidualTest("w" if sigma is not None else "tau", values, critical, alpha,
+                        sigma if sigma is not None else sigma0, worst, largest > critical,
+                        redundancy >= 2)
+
+
+def rejection_terms(test, index=()):
+    """The terms of a rejected test for a message: (|value|, critical value, (the
+    statistic's name, the sigma's name), sigma) for the model ``index`` of a batch."""
+    value = abs(float(np.asarray(test.values)[index][int(np.asarray(test.worst)[index])]))
+    critical = float(np.asarray(test.critical)[index] if np.ndim(test.critical) else
+                     test.critical)
+    which = ("|w|", "a-priori sigma") if test.statistic == "w" else ("|tau|", "sigma0")
+    sigma = float(np.asarray(test.sigma)[index] if np.ndim(test.sigma) else test.sigma)
+    return value, critical, which, sigma
+
+
+def is_false_fixed_point(parallaxes, rigorous_parallaxes, tolerance):
+    """The approximation settled where the rigorous solution of the same readings leaves
+    far smaller y-parallaxes (see the module docstring); per model of a batch."""
+    p = np.asarray(parallaxes, dtype=float)
+    q = np.asarray(rigorous_parallaxes, dtype=float)
+    S_a, S_x = np.sum(p * p, axis=-1), np.sum(q * q, axis=-1)
+    moved = np.abs(p - q).max(axis=-1) > FALSE_FIXED_POINT_TOLERANCES * float(tolerance)
+    return moved & (S_x < FALSE_FIXED_POINT_RATIO * S_a)
