@@ -96,7 +96,8 @@ class ResidualTest:
     points not controlled by the others); ``critical`` the critical value; ``alpha`` the
     false-alarm probability; ``sigma`` the sigma used; ``worst`` the point with the largest
     |value|; ``rejected`` whether it exceeds the critical value; ``named`` whether the
-    redundancy allows naming it (r >= 2).
+    redundancy allows naming it (r >= 2); ``floored`` per model, whether sigma0 was below
+    the floor and the floor was used as an a-priori sigma (w).
     """
 
     statistic: str | None
@@ -108,12 +109,18 @@ class ResidualTest:
     rejected: np.ndarray
     named: bool
     reason: str | None = None
+    floored: object = False
 
 
-def snoop(v, r_i, redundancy, sigma=None, sigma0=None, alpha=ALPHA, what="reading"):
+def snoop(v, r_i, redundancy, sigma=None, sigma0=None, alpha=ALPHA, what="reading",
+          floor=0.0):
     """Data snooping of the residuals ``v`` with redundancy numbers ``r_i`` (observations
     along the last axis): see the module docstring. ``sigma`` a-priori (a number), else
-    ``sigma0`` (per model) a posteriori. Returns a :class:`ResidualTest`."""
+    ``sigma0`` (per model) a posteriori. ``floor``: the residuals are not known better
+    than this (the tolerance of the approximation that left them): where sigma0 is below
+    it, the residuals are tested against it as an a-priori sigma (w, normal quantile),
+    since residuals of that size are the remainder of the approximation, not a sample of
+    the readings' errors. Returns a :class:`ResidualTest`."""
     v, r_i = np.asarray(v, dtype=float), np.asarray(r_i, dtype=float)
     batch = v.shape[:-1]
     testable = r_i >= TESTABLE
@@ -126,32 +133,27 @@ def snoop(v, r_i, redundancy, sigma=None, sigma0=None, alpha=ALPHA, what="readin
     if sigma is None and redundancy < 2:
         return ResidualTest(None, np.full(v.shape, np.nan), np.nan, alpha, sigma0, worst0,
                             none, False,
-                            f"one redundant {what}: the residuals alone cannot be tested "
-                            f"(sigma0 comes from them); an a-priori sigma can test them")
-    s = sigma if sigma is not None else np.asarray(sigma0, dtype=float)[..., None]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        values = np.where(testable, v / (s * np.sqrt(np.where(testable, r_i, 1.0))), np.nan)
+                            f"one redundant {what}: the residuals cannot name a blunder, "
+                            f"and without an a-priori sigma they are not tested")
+    floored = np.zeros(batch, dtype=bool)
     if sigma is None:
-        critical = critical_value(alpha, count, redundancy)
+        sigma0 = np.asarray(sigma0, dtype=float)
+        floored = ~(sigma0 >= floor)
+        used = np.where(floored, floor, sigma0)
     else:
-        critical = critical_value(alpha, count)
+        used = np.full(batch, float(sigma))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        values = np.where(testable, v / (used[..., None] * np.sqrt(np.where(testable, r_i,
+                                                                            1.0))), np.nan)
+    critical = critical_value(alpha, count)
+    if sigma is None and not floored.all():
+        critical = np.where(floored, critical, critical_value(alpha, count, redundancy))
     size = np.nan_to_num(np.abs(values), nan=-1.0)
     worst = np.argmax(size, axis=-1)
     largest = np.take_along_axis(size, worst[..., None], -1)[..., 0]
-    return ResidualTest("w" if sigma is not None else "tau", values, critical, alpha,
-                        sigma if sigma is not None else sigma0, worst, largest > critical,
-                        redundancy >= 2)
-
-
-def rejection_terms(test, index=()):
-    """The terms of a rejected test for a message: (|value|, critical value, (the
-    statistic's name, the sigma's name), sigma) for the model ``index`` of a batch."""
-    value = abs(float(np.asarray(test.values)[index][int(np.asarray(test.worst)[index])]))
-    critical = float(np.asarray(test.critical)[index] if np.ndim(test.critical) else
-                     test.critical)
-    which = ("|w|", "a-priori sigma") if test.statistic == "w" else ("|tau|", "sigma0")
-    sigma = float(np.asarray(test.sigma)[index] if np.ndim(test.sigma) else test.sigma)
-    return value, critical, which, sigma
+    statistic = "w" if sigma is not None or floored.all() else "tau"
+    return ResidualTest(statistic, values, critical, alpha, used, worst, largest > critical,
+                        redundancy >= 2, floored=floored)
 
 
 def is_false_fixed_point(parallaxes, rigorous_parallaxes, tolerance):

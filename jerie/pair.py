@@ -123,7 +123,7 @@ class PairResult:
         precision = self.precision
         test = snoop(precision.residuals, precision.redundancy_numbers,
                      precision.redundancy, sigma=settings.sigma, sigma0=precision.sigma0,
-                     alpha=settings.alpha)
+                     alpha=settings.alpha, floor=self.tolerance)
         rigorous_elements, rigorous_parallaxes = self.rigorous
         false = (is_false_fixed_point(self.parallaxes, rigorous_parallaxes, self.tolerance)
                  & np.asarray(self.converged))
@@ -240,7 +240,9 @@ def pair_failure(assessment, result, points, settings, index=()):
         critical = float(np.asarray(test.critical)[index] if np.ndim(test.critical)
                          else test.critical)
         sigma = float(np.asarray(test.sigma)[index] if np.ndim(test.sigma) else test.sigma)
-        statistic, which = (("|w|", "a-priori sigma") if test.statistic == "w"
+        floored = bool(np.asarray(test.floored)[index])
+        statistic, which = (("|w|", "a-priori sigma") if test.statistic == "w" and not floored
+                            else ("|w|", "sigma = the tolerance, above sigma0") if floored
                             else ("|tau|", "sigma0"))
         terms = (f"{statistic} = {value:.1f} > {critical:.2f}, alpha {test.alpha:g} for all "
                  f"{len(points)} points, {which} {sigma:.4f} mm")

@@ -35,7 +35,9 @@ def test_json_output(pair_file, method):
     assert out["by"] == pytest.approx(float(pair.by), abs=1e-5)
     assert out["bz"] == pytest.approx(float(pair.bz), abs=1e-5)
     assert [p["point"] for p in out["points"]] == pair.points
-    assert max(abs(p["y_parallax"]) for p in out["points"]) < 1e-6
+    assert max(abs(p["residual"]) for p in out["points"]) < 1e-6        # what is left
+    np.testing.assert_allclose([p["y_parallax"] for p in out["points"]],  # what was read
+                               pair.y_star - pair.y, atol=1e-8)
 
 
 def test_wolf_convention(pair_file):
@@ -52,8 +54,8 @@ def test_text_output_has_iteration_table_and_elements(pair_file):
     pair, path = pair_file
     done = run_jerie("pair", path, "--focal", pair.f)
     assert done.returncode == 0, done.stderr
-    assert "iteration" in done.stdout and "max_abs_p" in done.stdout
-    for name in ("omega", "phi", "kappa", "by_bx", "bz_bx"):
+    assert "iteration" in done.stdout and "max |p| (mm)" in done.stdout
+    for name in ("ω", "φ", "κ", "by/bx", "bz/bx"):
         assert name in done.stdout
     assert "converged after" in done.stdout
 

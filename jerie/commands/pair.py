@@ -4,15 +4,19 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 
 import numpy as np
 
-from ..errors import GeometryError, InputError, NotConverged
+from ..blunders import Blunder
+from ..errors import GeometryError, InputError, JerieWarning, NotConverged
 from ..io import check_focal, read_pair
-from ..pair import DIVERGED_MM, METHODS, orient_pair
-from ..parallax import ELEMENTS
+from ..pair import DIVERGED_MM, orient_pair, pair_failure
+from ..parallax import ELEMENTS, Elements
 from ..points import assign_roles
 from ..rotation import to_wolf
+from ..settings import ALPHA, METHODS, Settings
+from ..wording import plural
 
 CONVENTIONS = ("jerie", "wolf")
 
@@ -41,13 +45,9 @@ def add_parser(sub):
     return p
 
 
-MAX_PARALLAX_MM = 0.02
-"""Default of --max-parallax: four times the 5 micrometre precision of a stereocomparator."""
-
-
 def add_orientation_options(parser, what="the pair"):
-    """The options of pair and strip: --focal, --method, --tolerance, --max-iterations,
-    --max-parallax (section 12's "required tolerances" of the remaining y-parallaxes)."""
+    """The options of pair and strip: --focal, --method, --tolerance, --max-iterations, the
+    tests of the result (--sigma, --alpha, --max-parallax, --accept-blunders)."""
     parser.add_argument("--focal", type=float, required=True, metavar="F",
                         help="principal distance f in mm")
     parser.add_argument("--method", choices=METHODS, default="general",
@@ -59,29 +59,61 @@ def add_orientation_options(parser, what="the pair"):
     parser.add_argument("--max-iterations", type=int, default=50, metavar="N",
                         help=f"give up on {what} after N approximations (default 50)")
     parser.add_argument(
-        "--max-parallax", type=float, default=MAX_PARALLAX_MM, metavar="MM",
-        help="the required tolerance of the remaining y-parallaxes (section 12): a larger "
-             "one after the approximation has settled is a blunder in the readings or a "
-             f"false fixed point, exit status 3 (mm; default {MAX_PARALLAX_MM:g})")
+        "--sigma", type=float, default=None, metavar="MM",
+        help="the a-priori standard deviation of a y-parallax (mm): the residuals are tested "
+             "against it (Baarda's w); default: against the a-posteriori sigma0 (Pope's tau), "
+             "which needs two redundant readings")
+    parser.add_argument(
+        "--alpha", type=float, default=ALPHA, metavar="P",
+        help=f"the false-alarm probability of a blunder test, for all points together "
+             f"(default {ALPHA:g})")
+    parser.add_argument(
+        "--max-parallax", type=float, default=None, metavar="MM",
+        help="an absolute limit of the remaining y-parallaxes (section 12's required "
+             "tolerance): a larger one is refused, exit status 3 (mm; default: none)")
+    parser.add_argument(
+        "--accept-blunders", action="store_true",
+        help="print the result of a failed blunder test with a warning (exit status 0) "
+             "instead of refusing it (exit status 3)")
+
+
+def _positive(value, option, unit="mm"):
+    if value is not None and not (math.isfinite(value) and value > 0):
+        raise InputError(f"{option} {value:g}: must be a positive number of {unit}")
 
 
 def check_options(args):
-    """The numeric options shared by pair and strip: --focal, --tolerance, --max-iterations.
+    """The numeric options shared by pair and strip: --focal, --tolerance, --max-iterations,
+    --sigma, --alpha, --max-parallax (and the strip's --sigma-height, --sigma-distance).
 
     Raises
     ------
     InputError
-        ``--focal F: ...`` (:func:`jerie.io.check_focal`), a tolerance that is not a
-        positive number, fewer than one iteration.
+        ``--focal F: ...`` (:func:`jerie.io.check_focal`), a tolerance, sigma or limit that
+        is not a positive number, fewer than one iteration, alpha not between 0 and 0.5.
     """
     check_focal(args.focal)
-    if not (math.isfinite(args.tolerance) and args.tolerance > 0):
-        raise InputError(f"--tolerance {args.tolerance:g}: must be a positive number of mm")
+    _positive(args.tolerance, "--tolerance")
     if args.max_iterations < 1:
         raise InputError(f"--max-iterations {args.max_iterations}: must be at least 1")
-    if not (math.isfinite(args.max_parallax) and args.max_parallax > 0):
-        raise InputError(f"--max-parallax {args.max_parallax:g}: must be a positive number "
-                         f"of mm")
+    _positive(args.max_parallax, "--max-parallax")
+    _positive(args.sigma, "--sigma")
+    for name in ("sigma_height", "sigma_distance"):
+        _positive(getattr(args, name, None), "--" + name.replace("_", "-"), "m")
+    if not (0 < args.alpha < 0.5):
+        raise InputError(f"--alpha {args.alpha:g}: the false-alarm probability must lie "
+                         f"between 0 and 0.5")
+
+
+def settings_of(args) -> Settings:
+    """The :class:`jerie.settings.Settings` of the options (the tests of the result on)."""
+    return Settings(method=args.method, tolerance=args.tolerance,
+                    max_iterations=args.max_iterations, max_parallax=args.max_parallax,
+                    check=True, sigma=args.sigma,
+                    sigma_height=getattr(args, "sigma_height", None),
+                    sigma_distance=getattr(args, "sigma_distance", None), alpha=args.alpha,
+                    accept_blunders=args.accept_blunders,
+                    levelling=getattr(args, "levelling", "exact"))
 
 
 def orient_file(args):
@@ -108,9 +140,7 @@ def orient_file(args):
             roles = data.roles if data.roles is not None else assign_roles(
                 data.x, data.y, data.x_star, data.y_star, where=data.path)
         result = orient_pair(data.x, data.y, data.x_star, data.y_star, args.focal,
-                             method=args.method, roles=roles, tolerance=args.tolerance,
-                             max_iterations=args.max_iterations,
-                             max_parallax=args.max_parallax)
+                             roles=roles, settings=settings_of(args))
     except GeometryError as error:
         raise in_file(error, data, roles) from None
     return data, roles, result
@@ -154,83 +184,220 @@ def not_converged_message(where, result):
     runaway = not np.isfinite(largest[-1]) or largest[-1] > DIVERGED_MM
     how = ("the approximation ran away (diverged)" if runaway
            else "the approximation did not converge")
-    return (f"{where}: {how} in {iterations} iterations; largest |p| (mm) in the last "
-            f"iterations: {last}")
+    return (f"{where}: {how} in {plural(iterations, 'iteration')}; largest |p| (mm) in the "
+            f"last iterations: {last}")
 
 
-def above_tolerance_message(where, result, points, max_parallax):
-    """The one line of a pair (or model) that settled with a remaining y-parallax above the
-    required tolerance: the point, its parallax, and what it means."""
-    p = np.asarray(result.parallaxes, dtype=float).reshape(-1)
-    worst = int(np.argmax(np.abs(p)))
-    return (f"{where}: the approximation settled, but the remaining y-parallax at point "
-            f"{points[worst]!r} is {p[worst]:.4f} mm, above --max-parallax {max_parallax:g} "
-            f"mm: a blunder in the readings, or wrong elements at a false fixed point of the "
-            f"approximation (more points, or the general method, may help)")
+WOLF_SIGNS = np.asarray(to_wolf(Elements(*np.ones(5))), dtype=float)
+"""The signs by which Wolf & Dewitt's elements differ from Jerie's (ELEMENTS order)."""
 
 
-def report(args, data, result):
+def signs(convention):
+    """The signs of the five elements in ``convention`` relative to Jerie's."""
+    return WOLF_SIGNS if convention == "wolf" else np.ones(5)
+
+
+def precision_records(precision, convention, index=()):
+    """sigma0, redundancy, standard errors and correlations for JSON (in ``convention``:
+    the standard errors do not change, the correlations change sign with the elements)."""
+    sign = signs(convention)
+    se = np.asarray(precision.standard_errors, dtype=float)[index]
+    correlations = np.asarray(precision.correlations, dtype=float)[index] * np.outer(sign, sign)
+    return {"sigma0": finite(np.asarray(precision.sigma0)[index]),
+            "redundancy": int(precision.redundancy),
+            "standard_errors": {name: finite(v) for name, v in zip(ELEMENTS, se)},
+            "correlations": [[finite(v) for v in row] for row in correlations]}
+
+
+def test_record(test, points, index=()):
+    """The blunder test of the residuals for JSON."""
+    if test.statistic is None:
+        return {"statistic": None, "alpha": test.alpha, "reason": test.reason}
+    k = int(np.asarray(test.worst)[index])
+    value = np.asarray(test.values, dtype=float)[index]
+    return {"statistic": test.statistic, "alpha": test.alpha,
+            "critical": finite(np.asarray(test.critical)[index] if np.ndim(test.critical)
+                               else test.critical),
+            "sigma": finite(np.asarray(test.sigma)[index] if np.ndim(test.sigma)
+                            else test.sigma),
+            "largest": finite(abs(value[k])), "point": points[k],
+            "rejected": bool(np.asarray(test.rejected)[index]), "named": test.named}
+
+
+MEANING = {
+    0: "no redundant reading: sigma0 and the standard errors cannot be estimated, and a "
+       "blunder cannot be detected",
+    1: "one redundant reading (six equations in five unknowns, (16)): sigma0 rests on one "
+       "degree of freedom, a very rough estimate (95 % of the time between 0.03 and 2.2 "
+       "times the true sigma), and the standard errors with it; the residuals can show a "
+       "blunder only against an a-priori sigma (--sigma), and cannot locate it",
+}
+
+
+def report(args, data, result, assessment=None, notes=()):
     """The JSON object of a pair's result (elements in the chosen convention)."""
     elements = to_wolf(result.elements) if args.convention == "wolf" else result.elements
-    out = {"convention": args.convention, "method": args.method,
+    out = {"file": data.path, "focal": args.focal, "tolerance": args.tolerance,
+           "convention": args.convention, "method": args.method,
            "iterations": int(result.iterations), "converged": bool(result.converged),
-           "within_tolerance": bool(result.within_tolerance), "max_parallax": args.max_parallax}
+           "within_tolerance": bool(result.within_tolerance),
+           "max_parallax": args.max_parallax}
     out.update({name: finite(value) for name, value in zip(ELEMENTS, elements)})
     if args.bx is not None:
         out["bx"] = args.bx
         out["by"] = finite(float(elements.by_bx) * args.bx)
         out["bz"] = finite(float(elements.bz_bx) * args.bx)
-    out["points"] = [{"point": point, "y_parallax": finite(p)}
-                     for point, p in zip(data.points, result.parallaxes)]
-    out["history"] = history_records(result)
+    measured = np.asarray(data.y_star, dtype=float) - np.asarray(data.y, dtype=float)
+    points = [{"point": point, "y_parallax": finite(p), "residual": finite(v)}
+              for point, p, v in zip(data.points, measured, result.parallaxes)]
+    if assessment is not None:
+        precision = assessment.precision
+        out.update(precision_records(precision, args.convention))
+        out["degrees_of_freedom"] = finite(precision.degrees_of_freedom)
+        if precision.redundancy in MEANING:
+            out["precision_note"] = MEANING[precision.redundancy]
+        out["blunder_test"] = test_record(assessment.test, data.points)
+        out["false_fixed_point"] = bool(assessment.false_fixed_point)
+        for entry, r, w in zip(points, precision.redundancy_numbers, assessment.test.values):
+            entry["redundancy_number"] = finite(r)
+            entry["standardized_residual"] = finite(w)
+    out["points"] = points
+    out["history"] = history_records(result, args.convention)
+    out["warnings"] = list(notes)
     return out
 
 
-def history_records(result):
-    """The history of the approximation as JSON records (non-finite values as None)."""
+def history_frame(result, convention="jerie"):
+    """The history of the approximation with the elements in ``convention``."""
+    history = result.history.copy()
+    for name, sign in zip(ELEMENTS, signs(convention)):
+        history[name] = sign * history[name] + 0.0          # + 0.0: no negative zeros
+    return history
+
+
+def history_records(result, convention="jerie"):
+    """The history of the approximation as JSON records (non-finite values as None), the
+    elements in ``convention``."""
     return [{key: (int(value) if key in ("iteration", "model") else finite(value))
              for key, value in row.items()}
-            for row in result.history.to_dict(orient="records")]
+            for row in history_frame(result, convention).to_dict(orient="records")]
+
+
+LABELS = {"omega": "ω", "phi": "φ", "kappa": "κ", "by_bx": "by/bx", "bz_bx": "bz/bx"}
+UNITS = {"omega": "rad", "phi": "rad", "kappa": "rad", "by_bx": "", "bz_bx": ""}
+
+
+def history_text(history):
+    """The iteration table for a person: Greek names, units in the headers."""
+    table = history.rename(columns={**{k: f"{LABELS[k]} ({UNITS[k]})" if UNITS[k] else
+                                       LABELS[k] for k in ELEMENTS},
+                                    "max_abs_p": "max |p| (mm)"})
+    return table.to_string(index=False, float_format=lambda v: f"{v:.7f}")
 
 
 def _text(args, data, roles, result, out):
     lines = [f"Dependent pair {data.path}: method {args.method}, f = {args.focal:g} mm, "
-             f"convention {args.convention}", "", "Successive approximation (section 12):"]
-    history = result.history.copy()
-    lines.append(history.to_string(index=False, float_format=lambda v: f"{v:.7f}"))
-    lines += ["", "Elements:"]
-    units = {"omega": "rad", "phi": "rad", "kappa": "rad", "by_bx": "", "bz_bx": ""}
+             f"convention {args.convention}", "", "Successive approximation (section 12):",
+             history_text(history_frame(result, args.convention))]
+    lines += ["", "Elements:", f"  {'':6s} {'value':>14s} {'standard error':>16s}"]
+    errors = out.get("standard_errors", {})
     for name in ELEMENTS:
-        lines.append(f"  {name:6s} = {_number(out[name], 9)} {units[name]}")
+        unit = f" {UNITS[name]}" if UNITS[name] else ""
+        lines.append(f"  {LABELS[name]:6s} {_number(out[name], 9):>14s} "
+                     f"{_number(errors.get(name), 9):>16s}{unit}")
     if args.bx is not None:
         for name in ("bx", "by", "bz"):
-            lines.append(f"  {name:6s} = {_number(out[name], 6)}")
+            lines.append(f"  {name:6s} {_number(out[name], 6):>14s}")
+    if "sigma0" in out:
+        lines += ["", f"σ₀ = {_number(out['sigma0'], 5).strip()} mm (a-posteriori standard "
+                      f"deviation of a y-parallax), redundancy {out['redundancy']} "
+                      f"({plural(len(data.points), 'point')} less five elements)"]
+        if "precision_note" in out:
+            lines.append(f"  {out['precision_note']}")
+        lines += ["", "Correlations of the elements:",
+                  "  " + " ".join(f"{LABELS[n]:>7s}" for n in ("",) * 0 + ELEMENTS)]
+        for name, row in zip(ELEMENTS, out["correlations"]):
+            lines.append(f"  {' '.join(_number(v, 3).rjust(7) for v in row)}  {LABELS[name]}")
+        test = out["blunder_test"]
+        if test["statistic"] is None:
+            lines += ["", f"Blunder test: none ({test['reason']})."]
+        else:
+            name = "|w| (a-priori σ)" if test["statistic"] == "w" else "|τ| (σ₀)"
+            lines += ["", f"Blunder test (data snooping): largest {name} = "
+                          f"{test['largest']:.2f} at point {test['point']!r}, critical value "
+                          f"{test['critical']:.2f} (α = {test['alpha']:g} for all points)"]
     role_of = {} if roles is None else {int(r): i + 1 for i, r in enumerate(roles)}
-    lines += ["", "Final y-parallaxes (mm):"]
+    tested = "sigma0" in out
+    head = f"  {'point':>8s} {'y* - y (mm)':>12s} {'v (mm)':>10s}"
+    if tested:
+        head += f" {'r':>6s} {'w or τ':>7s}"
+    lines += ["", "Y-parallaxes: measured y* - y, and the residual v left by the elements:",
+              head]
     for i, entry in enumerate(out["points"]):
         tag = f"  (point {role_of[i]} of section 4)" if i in role_of else ""
-        lines.append(f"  {entry['point']:>8s} {_number(entry['y_parallax'], 6)}{tag}")
+        line = (f"  {entry['point']:>8s} {_number(entry['y_parallax'], 4):>12s} "
+                f"{_number(entry['residual'], 6):>10s}")
+        if tested:
+            line += (f" {_number(entry['redundancy_number'], 3):>6s} "
+                     f"{_number(entry['standardized_residual'], 2):>7s}")
+        lines.append(line + tag)
     state = "converged" if out["converged"] else "NOT converged"
-    lines.append(f"\n{state} after {out['iterations']} approximations "
+    lines.append(f"\n{state} after {plural(out['iterations'], 'approximation')} "
                  f"(tolerance {args.tolerance:g} mm)")
     return "\n".join(lines)
 
 
 def _number(value, decimals):
-    return f"{value: .{decimals}f}" if value is not None else "  nan"
+    return f"{value: .{decimals}f}" if value is not None else "  -"
+
+
+def assessment_of(args, data, roles, result):
+    """The tests of a converged pair: the assessment, and the warning lines (pictures
+    probably swapped, residuals that cannot be tested, a failed test accepted).
+
+    Raises
+    ------
+    GeometryError
+        The points do not fix the five elements.
+    Blunder
+        A failed test (a blunder, a false fixed point, --max-parallax), unless
+        --accept-blunders.
+    """
+    settings = settings_of(args)
+    assessment = result.assess(settings)
+    notes = []
+    if bool(assessment.swapped):
+        notes.append(f"{data.path}: every base x - x* is negative: the left and right "
+                     f"pictures are probably swapped (the left one is the picture already "
+                     f"oriented)")
+    reason = assessment.reason()
+    if reason is not None:
+        message = f"{data.path}: " + pair_failure(assessment, result, data.points, settings)
+        if reason == "weak geometry":
+            raise GeometryError(message)
+        if not args.accept_blunders:
+            raise Blunder(message, result)
+        notes.append(message + " (accepted: --accept-blunders)")
+    elif assessment.test.reason is not None:
+        notes.append(f"{data.path}: {assessment.test.reason}"
+                     + (" (--sigma)" if assessment.precision.redundancy == 1 else ""))
+    return assessment, notes
 
 
 def run(args):
-    """Orient the pair and print it (text or JSON); exit status 3 if it did not converge."""
+    """Orient the pair, test it and print it (text or JSON). Exit status 3 if it did not
+    converge (the output is printed), or if a test refuses it (nothing on stdout)."""
     data, roles, result = orient_file(args)
-    out = report(args, data, result)
+    assessment, notes = None, []
+    if bool(result.converged):
+        assessment, notes = assessment_of(args, data, roles, result)
+    out = report(args, data, result, assessment, notes)
+    for note in notes:
+        warnings.warn(note, JerieWarning, stacklevel=2)
     if args.json:
         print(json.dumps(out, indent=2, allow_nan=False))
     else:
         print(_text(args, data, roles, result, out))
     if not out["converged"]:
         raise NotConverged(not_converged_message(data.path, result), result)
-    if not out["within_tolerance"]:
-        raise NotConverged(above_tolerance_message(data.path, result, data.points,
-                                                   args.max_parallax), result)
     return 0
