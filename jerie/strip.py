@@ -81,6 +81,7 @@ from .arith import step, written
 from .blunders import Blunder, snoop
 from .errors import GeometryError, InputError, NotConverged
 from .pair import DIVERGED_MM, Assessment, PairResult, orient_pair, pair_failure
+from .parallax import ELEMENTS
 from .points import assign_roles
 from .reduction import reduce_rotations
 from .scale import (base_components, model_coordinates, per_point, preceding_depth,
@@ -249,7 +250,9 @@ class Strip:
 
     @property
     def models_table(self) -> pd.DataFrame:
-        """A row per model: left, right photograph, iterations, bx, by, bz, transfer points."""
+        """A row per model: left, right photograph, iterations, bx, by, bz, the number of
+        points and of transfer points, sigma0 of its relative orientation and its largest
+        remaining y-parallax (mm; sigma0 NaN without redundancy or in desk arithmetic)."""
         self._single()
         return pd.DataFrame({
             "left": [self.photo_names[m.left] for m in self.models],
@@ -259,7 +262,10 @@ class Strip:
             "by": [float(m.by) for m in self.models],
             "bz": [float(m.bz) for m in self.models],
             "points": [len(m.points) for m in self.models],
-            "transfer": [len(m.transfer) for m in self.models]})
+            "transfer": [len(m.transfer) for m in self.models],
+            "sigma0": [_sigma0(m) for m in self.models],
+            "max_abs_p": [float(np.abs(np.asarray(m.pair.parallaxes, dtype=float)).max())
+                          for m in self.models]})
 
     @property
     def model_points(self) -> pd.DataFrame:
@@ -277,29 +283,77 @@ class Strip:
             "Z": np.concatenate([np.asarray(m.Z, dtype=float) for m in self.models])})
 
     def to_dict(self):
-        """The ``jerie strip --json`` object."""
+        """The ``jerie strip --json`` object: everything the text shows (Jerie's
+        convention; :func:`jerie.commands.strip` turns it into Wolf's)."""
         self._single()
         photos = self.photos
         points = self.points
         models = self.models_table
-        out = {"system": self.system,
-               "photos": photos.to_dict(orient="records"),
-               "points": points[["point", "X", "Y", "Z"]].to_dict(orient="records"),
-               "models": models[["left", "right", "iterations", "bx", "by", "bz"]]
-               .to_dict(orient="records"),
+        model_names = [f"{self.photo_names[m.left]}-{self.photo_names[m.right]}"
+                       for m in self.models]
+        per = self.model_points
+        held = {name: [model_names[k] for k in group["model"]]
+                for name, group in per.groupby("point", sort=False)}
+        point_records = points[["point", "X", "Y", "Z", "spread"]].to_dict(orient="records")
+        for record in point_records:
+            record["models"] = held.get(record["point"], [])
+        model_records = models[["left", "right", "iterations", "bx", "by", "bz", "sigma0",
+                                "max_abs_p"]].to_dict(orient="records")
+        for record, m in zip(model_records, self.models):
+            names = [self.point_names[i] for i in m.points]
+            record["sigma0"] = _finite(record["sigma0"])
+            record["points"] = names
+            record["transfer"] = [names[i] for i in m.transfer]
+            record["remaining_parallaxes"] = [
+                {"point": n, "residual": float(v)}
+                for n, v in zip(names, np.asarray(m.pair.parallaxes, dtype=float))]
+            if m.pair.inputs is not None:
+                precision = m.pair.precision
+                record["redundancy"] = int(precision.redundancy)
+                record["standard_errors"] = {
+                    name: _finite(v) for name, v in zip(ELEMENTS, precision.standard_errors)}
+        out = {"system": self.system, "photos": photos.to_dict(orient="records"),
+               "points": point_records, "models": model_records,
                "method": self.method, "tolerance": self.tolerance}
         first = self.first
         absolute = {"bx0": float(first.bx0), "scale": float(first.scale)}
         lev = first.levelling
         if lev is not None:
+            control = [self.point_names[self.models[0].points[i]] for i in first.control]
             absolute.update({
                 "Phi": float(lev.Phi), "Omega": float(lev.Omega), "h0": float(lev.h0),
                 "levelling": "exact" if lev.exact else "first-order",
                 "iterations": int(lev.iterations),
-                "control": [{"point": self.point_names[self.models[0].points[i]],
-                             "v": float(v)} for i, v in zip(first.control, lev.adjustment.v)]})
+                "control": [{"point": n, "v": float(v)}
+                            for n, v in zip(control, lev.adjustment.v)]})
+            if first.heights is not None:
+                absolute["heights"] = {
+                    "sigma0": _finite(first.heights.sigma0),
+                    "redundancy": int(first.heights.redundancy),
+                    "residuals": [{"point": n, "v": float(v)}
+                                  for n, v in zip(control, first.heights.v)]}
+            if first.distances is not None:
+                i, j = np.triu_indices(len(control), k=1)
+                absolute["distances"] = {
+                    "sigma0": _finite(first.distances.sigma0),
+                    "redundancy": int(first.distances.redundancy),
+                    "residuals": [{"from": control[a], "to": control[b], "v": float(v)}
+                                  for a, b, v in zip(i, j, first.distances.v)]}
         out["absolute"] = absolute
+        out["warnings"] = list(self.warnings)
         return out
+
+
+def _finite(value):
+    value = float(value)
+    return value if np.isfinite(value) else None
+
+
+def _sigma0(model):
+    """sigma0 of a model's relative orientation (mm; NaN when it cannot be computed)."""
+    if model.pair.inputs is None:
+        return np.nan
+    return float(model.pair.precision.sigma0)
 
 
 # --- the data: observations grouped by photograph -----------------------------------------

@@ -10,8 +10,11 @@ import numpy as np
 from ..errors import JerieWarning, NotConverged
 from ..io import read_control, read_photos
 from ..pair import PairResult
-from ..strip import LEVELLINGS, form_strip
-from .pair import add_orientation_options, check_options, history_records
+from ..settings import LEVELLINGS
+from ..strip import form_strip
+from ..wording import plural
+from .pair import (CONVENTIONS, add_orientation_options, check_options, history_records,
+                   history_text, history_frame, settings_of)
 
 
 def add_parser(sub):
@@ -28,8 +31,8 @@ def add_parser(sub):
             "photograph; the strip order is the order in which photographs first appear. "
             "CONTROL.csv has the header point,X,Y,Z (metres, Z the height); only control "
             "points of the first model are used."),
-        epilog="Exit status: 0 done, 2 bad input, 3 a model did not converge (or kept "
-               "remaining y-parallaxes above --max-parallax).")
+        epilog="Exit status: 0 done, 2 bad input or weak geometry, 3 a model did not "
+               "converge, or a blunder (in a model's readings, or in the control).")
     p.add_argument("file", metavar="PHOTOS.csv", help="picture coordinates (mm) of every point "
                    "on every photograph")
     add_orientation_options(p, what="a model")
@@ -38,6 +41,16 @@ def add_parser(sub):
     p.add_argument("--levelling", choices=LEVELLINGS, default="exact",
                    help="apply the model rotation Phi, Omega exactly (default) or once to "
                         "first order as (21) prints it")
+    p.add_argument("--sigma-height", type=float, default=None, metavar="M",
+                   help="the a-priori standard deviation of a control height (m) for the "
+                        "blunder test of the heights (default: their sigma0)")
+    p.add_argument("--sigma-distance", type=float, default=None, metavar="M",
+                   help="the a-priori standard deviation of a control distance (m) for the "
+                        "blunder test of the positions (default: their sigma0)")
+    p.add_argument("--convention", choices=CONVENTIONS, default="jerie",
+                   help="convention of the printed elements and coordinates: Jerie's, or "
+                        "Wolf & Dewitt's (Y and Z reversed, Z up; omega, kappa, by, bz and "
+                        "Omega change sign)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)
     return p
@@ -61,35 +74,101 @@ def form_file(args):
     check_options(args)
     photos = read_photos(args.file)
     control = read_control(args.control)
-    strip = form_strip(photos.frame, args.focal, control.frame, method=args.method,
-                       tolerance=args.tolerance, max_iterations=args.max_iterations,
-                       levelling=args.levelling, source=photos.path,
-                       control_source=control.path, max_parallax=args.max_parallax)
+    strip = form_strip(photos.frame, args.focal, control.frame, source=photos.path,
+                       control_source=control.path, settings=settings_of(args))
     for message in strip.warnings:
         warnings.warn(message, JerieWarning, stacklevel=2)
     return strip
 
 
+WOLF = ("Wolf & Dewitt's convention: the strip system above with Y and Z reversed (Z up, "
+        "height above the control datum = Z - h0), omega, kappa, by, bz and Omega of opposite "
+        "sign")
+
+
+def in_convention(out, convention):
+    """The strip's JSON object in ``convention`` (Jerie's as computed, or Wolf & Dewitt's:
+    the frame turned half a turn about X, D = diag(1, -1, -1); see jerie.rotation)."""
+    out["convention"] = convention
+    if convention != "wolf":
+        return out
+    flip = {"Y0", "Z0", "Y", "Z", "by", "bz", "omega", "kappa", "Omega"}
+    for group in ("photos", "points", "models"):
+        for record in out[group]:
+            for key in flip & set(record):
+                record[key] = -record[key] + 0.0
+            if "standard_errors" in record:
+                pass                               # standard errors keep their size
+    if "Omega" in out["absolute"]:
+        out["absolute"]["Omega"] = -out["absolute"]["Omega"] + 0.0
+    out["system"] = out["system"] + "; printed in " + WOLF
+    return out
+
+
+def _table(records, columns, headers, formats):
+    """A text table of JSON records: the columns, headed with their units."""
+    rows = [[fmt(r[c]) if r.get(c) is not None else "-" for c, fmt in zip(columns, formats)]
+            for r in records]
+    widths = [max([len(h)] + [len(row[i]) for row in rows]) for i, h in enumerate(headers)]
+    lines = ["  " + " ".join(h.rjust(w) for h, w in zip(headers, widths))]
+    lines += ["  " + " ".join(v.rjust(w) for v, w in zip(row, widths)) for row in rows]
+    return lines
+
+
+def _f(decimals):
+    return lambda v: f"{v:.{decimals}f}"
+
+
 def _text(args, strip, out):
     a = out["absolute"]
-    lines = [f"Strip {args.file}: {len(strip.photo_names)} photographs, "
-             f"{len(strip.models)} models, method {args.method}, f = {args.focal:g} mm",
-             "", f"System: {strip.system}.", "",
+    lines = [f"Strip {args.file}: {plural(len(strip.photo_names), 'photograph')}, "
+             f"{plural(len(strip.models), 'model')}, method {args.method}, "
+             f"f = {args.focal:g} mm, convention {args.convention}",
+             "", f"System: {out['system']}.", "",
              "First model (section 12): "
-             f"approximate bx = {a['bx0']:g}, scale from spatial distances = {a['scale']:.9f}",
-             f"  Phi = {a['Phi']: .9f} rad, Omega = {a['Omega']: .9f} rad, h0 = {a['h0']:.4f} m "
-             f"({a['levelling']} rotation, {a['iterations']} height adjustments)",
-             "  residual heights v of the control points (m):"]
-    for c in a["control"]:
-        lines.append(f"    {c['point']:>10s} {c['v']: .4f}")
-    models = strip.models_table
-    lines += ["", "Models (bx, by, bz in metres, strip system):",
-              models.to_string(index=False, float_format=lambda v: f"{v:.4f}")]
-    lines += ["", "Photographs (projection centres, m; elements, rad):",
-              strip.photos.to_string(index=False, float_format=lambda v: f"{v:.6f}")]
-    lines += ["", "Strip coordinates (m; mean over the models holding a point, spread the "
-                  "largest distance of a model's value from it):",
-              strip.points.to_string(index=False, float_format=lambda v: f"{v:.4f}")]
+             f"approximate bx = {a['bx0']:g} m, scale from spatial distances = "
+             f"{a['scale']:.9f}"]
+    if "Phi" in a:
+        lines.append(f"  Φ = {a['Phi']: .9f} rad, Ω = {a['Omega']: .9f} rad, "
+                     f"h0 = {a['h0']:.4f} m ({a['levelling']} rotation, "
+                     f"{plural(a['iterations'], 'height adjustment')})")
+        heights = a.get("heights")
+        if heights is not None:
+            sigma = ("-" if heights["sigma0"] is None else f"{heights['sigma0']:.4f} m")
+            lines.append(f"  control heights: σ₀ = {sigma}, redundancy "
+                         f"{heights['redundancy']}; residuals v:")
+            lines += _table(heights["residuals"], ("point", "v"), ("point", "v (m)"),
+                            (str, _f(4)))
+        distances = a.get("distances")
+        if distances is not None:
+            sigma = ("-" if distances["sigma0"] is None else f"{distances['sigma0']:.4f} m")
+            lines.append(f"  control distances (scale): σ₀ = {sigma}, redundancy "
+                         f"{distances['redundancy']}; residuals v = s d - D:")
+            lines += _table(distances["residuals"], ("from", "to", "v"),
+                            ("from", "to", "v (m)"), (str, str, _f(4)))
+    lines += ["", "Models (bx, by, bz in metres, strip system; σ₀ and the largest remaining "
+                  "y-parallax of the relative orientation):"]
+    lines += _table(out["models"], ("left", "right", "iterations", "bx", "by", "bz", "sigma0",
+                                    "max_abs_p"),
+                    ("left", "right", "iterations", "bx (m)", "by (m)", "bz (m)", "σ₀ (mm)",
+                     "max |p| (mm)"), (str, str, str, _f(4), _f(4), _f(4), _f(5), _f(5)))
+    for m in out["models"]:
+        lines.append(f"  model {m['left']}-{m['right']}: {plural(len(m['points']), 'point')} "
+                     f"({', '.join(m['points'])}); scale transfer from "
+                     f"{plural(len(m['transfer']), 'point')}"
+                     + (f" ({', '.join(m['transfer'])})" if m["transfer"] else ""))
+        lines.append("    remaining y-parallaxes (mm): "
+                     + ", ".join(f"{r['point']} {r['residual']:.5f}"
+                                 for r in m["remaining_parallaxes"]))
+    lines += ["", "Photographs (projection centres, m; elements, rad):"]
+    lines += _table(out["photos"], ("photo", "X0", "Y0", "Z0", "omega", "phi", "kappa"),
+                    ("photo", "X0 (m)", "Y0 (m)", "Z0 (m)", "ω (rad)", "φ (rad)", "κ (rad)"),
+                    (str, _f(4), _f(4), _f(4), _f(6), _f(6), _f(6)))
+    lines += ["", "Strip coordinates (m; the mean over the models holding a point; spread the "
+                  "largest distance of a model's value from it):"]
+    lines += _table(out["points"], ("point", "X", "Y", "Z", "models", "spread"),
+                    ("point", "X (m)", "Y (m)", "Z (m)", "models", "spread (m)"),
+                    (str, _f(4), _f(4), _f(4), lambda v: ", ".join(v) or "-", _f(4)))
     return "\n".join(lines)
 
 
@@ -106,14 +185,15 @@ def _clean(value):
     return value
 
 
-def not_converged_report(error):
-    """The JSON object of a strip whose model did not converge: that model and its history."""
+def not_converged_report(error, convention="jerie"):
+    """The JSON object of a strip whose model did not converge: that model and its history
+    (the elements in ``convention``)."""
     out = {"converged": False, "message": str(error)}
     if error.model is not None:
         out["model"] = {"left": error.model[0], "right": error.model[1]}
     if isinstance(error.result, PairResult):
         out["iterations"] = int(np.asarray(error.result.iterations).reshape(-1)[0])
-        out["history"] = history_records(error.result)
+        out["history"] = history_records(error.result, convention)
     return out
 
 
@@ -124,9 +204,14 @@ def run(args):
         strip = form_file(args)
     except NotConverged as error:
         if args.json:
-            print(json.dumps(not_converged_report(error), indent=2, allow_nan=False))
+            print(json.dumps(not_converged_report(error, args.convention), indent=2,
+                             allow_nan=False))
+        elif isinstance(error.result, PairResult):
+            print(f"Model {error.model[0]}-{error.model[1]}: successive approximation "
+                  f"(section 12):\n" + history_text(history_frame(error.result,
+                                                                    args.convention)))
         raise
-    out = _clean(strip.to_dict())
+    out = in_convention(_clean(strip.to_dict()), args.convention)
     if args.json:
         print(json.dumps(out, indent=2))
     else:
