@@ -172,7 +172,7 @@ def check_height_geometry(X, Y, extent=None):
         worst = np.unravel_index(np.argmin(np.nan_to_num(width / extent, nan=-1.0)),
                                  np.shape(width)) if np.ndim(width) else ()
         w, e = float(np.asarray(width)[worst]), float(np.asarray(extent)[worst])
-        error = GeometryError(f"the control heights lie within a band {w:.1f} m wide about "
+        error = GeometryError(f"the control heights lie within a band {w:.2f} m wide about "
                               f"one straight line, narrower than {BAND:g} of the model's "
                               f"extent ({e:.0f} m); Phi and Omega need three heights well "
                               f"off a line")

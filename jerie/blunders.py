@@ -2,21 +2,22 @@
 
 Data snooping in Baarda's sense: each residual v_i divided by its own standard deviation,
 
-    w_i   = v_i / (sigma  sqrt(r_i))     sigma the a-priori precision (normal, N(0, 1)),
-    tau_i = v_i / (sigma0 sqrt(r_i))     sigma0 a posteriori (Pope's tau distribution),
+    w_i = v_i / (sigma  sqrt(r_i))        sigma the a-priori precision (normal, N(0, 1)),
+    t_i = v_i / (s_(i) sqrt(r_i))         s_(i)^2 = (v^T v - v_i^2 / r_i) / (r - 1),
 
-r_i the redundancy number of the point (the diagonal of Q_vv). The point with the largest
-|w| (|tau|) is the one most likely to hold a blunder; it is named when its test value
-exceeds the critical value of a two-sided test at the false-alarm probability ``alpha``
-for all n points together (Bonferroni: alpha/n for each), from scipy.stats: the normal
-quantile for w, and for tau
-
-    tau_c = t_c sqrt(r) / sqrt(r - 1 + t_c^2),   t_c the Student quantile with r - 1
-                                                degrees of freedom,
-
-r the redundancy. The limit so grows slowly with the number of points (3.9 for 10 points,
-5.3 for 10,000 at alpha = 0.001), so that noise alone passes at any point count, and it is
-in units of the precision the residuals themselves show.
+r_i the redundancy number of the point (the diagonal of Q_vv), r the redundancy; s_(i) is
+sigma0 from the other residuals (the i-th taken out), so that t_i has Student's
+distribution with r - 1 degrees of freedom. It is Pope's tau test in another scale
+(tau_i = v_i / (sigma0 sqrt(r_i)) = sqrt(r) t_i / sqrt(r - 1 + t_i^2)), easier to read:
+tau cannot exceed sqrt(r), and at small r its critical value lies just below that bound
+whatever the blunder, while t grows with the blunder. The point with the largest |w|
+(|t|) is the one most likely to hold a blunder; it is named when its test value exceeds
+the critical value of a two-sided test at the false-alarm probability ``alpha`` for all
+n points together (Bonferroni: alpha/n for each), from scipy.stats: the normal quantile
+for w, Student's for t. The limit so grows slowly with the number of points (about 3.9
+for 10 points, 5.3 for 10,000 at alpha = 0.001 and a large redundancy), so that noise
+alone passes at any point count, and it is in units of the precision the residuals
+themselves show.
 
 What the redundancy allows:
 
@@ -75,23 +76,21 @@ class Blunder(JerieError):
 def critical_value(alpha, n, redundancy=None):
     """The critical value of the largest of n standardized residuals, two-sided, at the
     false-alarm probability ``alpha`` for all n together (alpha/n each): the normal
-    quantile (a-priori sigma, ``redundancy`` None) or the tau quantile (a-posteriori
-    sigma0 with ``redundancy`` r >= 2). Arrays broadcast."""
+    quantile (a-priori sigma, ``redundancy`` None) or Student's with r - 1 degrees of
+    freedom (the externally studentized t, ``redundancy`` r >= 2). Arrays broadcast."""
     from scipy import stats            # imported here: it is slow to load
 
     a = alpha / (2 * np.asarray(n, dtype=float))
     if redundancy is None:
         return stats.norm.isf(a)
-    r = np.asarray(redundancy, dtype=float)
-    t = stats.t.isf(a, r - 1)
-    return t * np.sqrt(r) / np.sqrt(r - 1 + t * t)
+    return stats.t.isf(a, np.asarray(redundancy, dtype=float) - 1)
 
 
 @dataclass
 class ResidualTest:
     """The outcome of data snooping (batched over models along leading axes).
 
-    ``statistic`` ``"w"`` (a-priori sigma), ``"tau"`` (a-posteriori sigma0) or None (no
+    ``statistic`` ``"w"`` (a-priori sigma), ``"t"`` (a-posteriori, studentized) or None (no
     test possible: ``reason`` says why); ``values`` the standardized residuals (NaN for
     points not controlled by the others); ``critical`` the critical value; ``alpha`` the
     false-alarm probability; ``sigma`` the sigma used; ``worst`` the point with the largest
@@ -116,7 +115,7 @@ def snoop(v, r_i, redundancy, sigma=None, sigma0=None, alpha=ALPHA, what="readin
           floor=0.0):
     """Data snooping of the residuals ``v`` with redundancy numbers ``r_i`` (observations
     along the last axis): see the module docstring. ``sigma`` a-priori (a number), else
-    ``sigma0`` (per model) a posteriori. ``floor``: the residuals are not known better
+    the residuals' own (``sigma0`` per model: reported, and compared with ``floor``). ``floor``: the residuals are not known better
     than this (the tolerance of the approximation that left them): where sigma0 is below
     it, the residuals are tested against it as an a-priori sigma (w, normal quantile),
     since residuals of that size are the remainder of the approximation, not a sample of
@@ -143,17 +142,67 @@ def snoop(v, r_i, redundancy, sigma=None, sigma0=None, alpha=ALPHA, what="readin
     else:
         used = np.full(batch, float(sigma))
     with np.errstate(invalid="ignore", divide="ignore"):
-        values = np.where(testable, v / (used[..., None] * np.sqrt(np.where(testable, r_i,
-                                                                            1.0))), np.nan)
+        root = np.sqrt(np.where(testable, r_i, 1.0))
+        values = np.where(testable, v / (used[..., None] * root), np.nan)
+        if sigma is None:                     # t: sigma0 of the other residuals
+            others = ((np.sum(v * v, axis=-1, keepdims=True) - (v / root) ** 2)
+                      / (redundancy - 1))
+            others = np.where(floored[..., None], used[..., None] ** 2, others)
+            values = np.where(testable, v / (np.sqrt(np.maximum(others, 0)) * root), np.nan)
     critical = critical_value(alpha, count)
     if sigma is None and not floored.all():
         critical = np.where(floored, critical, critical_value(alpha, count, redundancy))
     size = np.nan_to_num(np.abs(values), nan=-1.0)
     worst = np.argmax(size, axis=-1)
     largest = np.take_along_axis(size, worst[..., None], -1)[..., 0]
-    statistic = "w" if sigma is not None or floored.all() else "tau"
+    statistic = "w" if sigma is not None or floored.all() else "t"
     return ResidualTest(statistic, values, critical, alpha, used, worst, largest > critical,
                         redundancy >= 2, floored=floored)
+
+
+def point_tests(v, C, q_coefficients, redundancy, sigma=None, alpha=ALPHA):
+    """Data snooping for blunders of several dimensions: the hypothesis that point k holds
+    a blunder nabla that changes the observations by C_k nabla (C (n, m, q): for each of
+    n points, the m observations' derivatives by its q coordinates), against the residuals
+    ``v`` (m,) of an adjustment whose residual cofactors are Q_vv = I - a a^T / a^T a
+    (one unknown with the coefficients ``q_coefficients`` a, the scale of the distances):
+
+        Omega_k = v^T C_k (C_k^T Q_vv C_k)^-1 C_k^T v,
+
+    tested as Omega_k / sigma^2 against chi-square with q degrees of freedom (a-priori
+    sigma), or as F_k = (Omega_k / q) / ((v^T v - Omega_k) / (r - q)) against Fisher's F
+    with q and r - q degrees of freedom (the other residuals' sigma0), at alpha / n each.
+    Returns a :class:`ResidualTest` (``values`` per point, statistic ``chi2`` or ``F``).
+    """
+    from scipy import stats
+
+    v, C, a = (np.asarray(x, dtype=float) for x in (v, C, q_coefficients))
+    n, m, q = C.shape
+    sigma0 = np.sqrt(v @ v / redundancy) if redundancy > 0 else np.nan
+    none = np.zeros((), dtype=bool)
+    if sigma is None and redundancy <= q:
+        return ResidualTest(None, np.full(n, np.nan), np.nan, alpha, sigma0, np.zeros((), int),
+                            none, False, f"{redundancy} redundant distances, not more than "
+                                         f"the {q} coordinates of a point: the residuals "
+                                         f"cannot name a blunder without an a-priori sigma")
+    if redundancy < 1:
+        return ResidualTest(None, np.full(n, np.nan), np.nan, alpha, sigma0, np.zeros((), int),
+                            none, False, "no redundant distance: a blunder cannot be detected")
+    QC = C - a[None, :, None] * (a @ C)[:, None, :] / (a @ a)          # Q_vv C_k
+    M = np.swapaxes(C, -1, -2) @ QC
+    b = np.einsum("kmq,m->kq", C, v)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        omega = np.einsum("kq,kq->k", b, np.linalg.solve(M, b[..., None])[..., 0])
+        if sigma is None:
+            values = (omega / q) / ((v @ v - omega) / (redundancy - q))
+            critical = stats.f.isf(alpha / n, q, redundancy - q)
+        else:
+            values = omega / sigma**2
+            critical = stats.chi2.isf(alpha / n, q)
+    worst = np.argmax(np.nan_to_num(values, nan=-1.0))
+    return ResidualTest("F" if sigma is None else "chi2", values, critical, alpha,
+                        sigma0 if sigma is None else sigma, np.asarray(worst),
+                        np.asarray(values[worst] > critical), True)
 
 
 def is_false_fixed_point(parallaxes, rigorous_parallaxes, tolerance):

@@ -243,7 +243,7 @@ def pair_failure(assessment, result, points, settings, index=()):
         floored = bool(np.asarray(test.floored)[index])
         statistic, which = (("|w|", "a-priori sigma") if test.statistic == "w" and not floored
                             else ("|w|", "sigma = the tolerance, above sigma0") if floored
-                            else ("|tau|", "sigma0"))
+                            else ("|t|", "sigma0"))
         terms = (f"{statistic} = {value:.1f} > {critical:.2f}, alpha {test.alpha:g} for all "
                  f"{len(points)} points, {which} {sigma:.4f} mm")
         if not test.named:

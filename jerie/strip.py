@@ -78,7 +78,7 @@ from .absolute import (ControlResiduals, Levelling, distance_residuals, first_or
                        rotate_elements, rotate_points, scale_from_distances,
                        spatial_distances)
 from .arith import step, written
-from .blunders import Blunder, snoop
+from .blunders import Blunder, point_tests, snoop
 from .errors import GeometryError, InputError, NotConverged
 from .pair import DIVERGED_MM, Assessment, PairResult, orient_pair, pair_failure
 from .parallax import ELEMENTS
@@ -142,6 +142,7 @@ class FirstModel:
     levelling: Levelling | None
     distances: ControlResiduals | None = None
     heights: ControlResiduals | None = None
+    ground: tuple | None = None
 
 
 @dataclass
@@ -814,6 +815,7 @@ def _first_model(photos, ground, bx0, run):
                        distances_ground=D, levelling=lev)
     if arith.is_float64():
         first.distances = distance_residuals(s, d, D)
+        first.ground = G_xyz
         first.heights = height_residuals(X[..., control], Y[..., control], lev.adjustment.v)
         if settings.check and not run.batch:
             _test_control(first, control_names, label, run)
@@ -832,53 +834,57 @@ def _test_control(first, control_names, label, run):
     n = len(control_names)
     i, j = np.triu_indices(n, k=1)
     distances = first.distances
-    test = snoop(distances.v, distances.r_i, distances.redundancy,
-                 sigma=settings.sigma_distance, sigma0=distances.sigma0,
-                 alpha=settings.alpha, what="control distance")
+    ground = np.stack([np.asarray(c, dtype=float) for c in first.ground], axis=-1)
+    u = ground[j] - ground[i]
+    u = u / np.linalg.norm(u, axis=-1, keepdims=True)
+    C = np.zeros((n, len(i), 3))
+    C[j, np.arange(len(i))] = u                 # D_ij grows with P_j along u
+    C[i, np.arange(len(i))] = -u
+    test = point_tests(distances.v, C, first.distances_model, distances.redundancy,
+                       sigma=settings.sigma_distance, alpha=settings.alpha)
     if test.reason is not None:
-        run.warnings.append(f"{source}: {label}: {test.reason}; a blunder in the plan "
-                            f"positions of the control cannot be detected")
+        run.warnings.append(f"{source}: {label}: {test.reason}; a blunder in the positions "
+                            f"of the control cannot be detected (--sigma-distance)")
     elif test.rejected:
-        size = np.abs(np.nan_to_num(test.values))
-        score = np.bincount(i, size, n) + np.bincount(j, size, n)    # the common point
-        worst = int(np.argmax(score / np.maximum(np.bincount(i, None, n)
-                                                 + np.bincount(j, None, n), 1)))
         k = int(test.worst)
-        found.append((float(size[k] / test.critical),
-                      f"{source}: {label}: control point {control_names[worst]!r} is "
-                      f"probably a blunder in its position: the model and the ground "
+        which = "F" if test.statistic == "F" else "Omega/sigma²"
+        found.append((float(test.values[k] / test.critical),
+                      f"{source}: {label}: control point {control_names[k]!r} is "
+                      f"probably a blunder in its coordinates: the model and the ground "
                       f"distances to it disagree by up to "
-                      f"{np.abs(distances.v[(i == worst) | (j == worst)]).max():.2f} m "
-                      f"({_statistic(test)} = {size[k]:.1f} > {float(test.critical):.2f} for "
-                      f"the distance {control_names[i[k]]!r}-{control_names[j[k]]!r}; alpha "
-                      f"{test.alpha:g} for all {plural(len(size), 'distance')}, "
-                      f"{_sigma(test)} = {float(test.sigma):.3f} m)"))
+                      f"{np.abs(distances.v[(i == k) | (j == k)]).max():.2f} m "
+                      f"({which} = {test.values[k]:.1f} > {float(test.critical):.2f}; "
+                      f"alpha {test.alpha:g} for all {plural(n, 'control point')}, "
+                      f"{'sigma0' if test.statistic == 'F' else 'a-priori sigma'} of a "
+                      f"distance {float(test.sigma):.3f} m)"))
     heights = first.heights
     test = snoop(heights.v, heights.r_i, heights.redundancy, sigma=settings.sigma_height,
                  sigma0=heights.sigma0, alpha=settings.alpha, what="control height")
     if test.reason is not None:
-        run.warnings.append(f"{source}: {label}: {test.reason}; a blunder in the control "
-                            f"heights cannot be detected"
-                            + ("" if test.named or heights.redundancy < 1 else
-                               " or named"))
+        run.warnings.append(
+            f"{source}: {label}: {plural(n, 'control height')} for Phi, Omega and h0: "
+            + ("no redundancy, a blunder in a control height cannot be detected"
+               if heights.redundancy < 1 else
+               "one redundant height, a blunder in a control height cannot be named, and "
+               "without an a-priori sigma (--sigma-height) it is not detected"))
     elif test.rejected:
         k = int(test.worst)
         value = abs(float(test.values[k]))
         found.append((value / float(test.critical),
                       f"{source}: {label}: control point {control_names[k]!r} is probably a "
                       f"blunder in its height: residual {heights.v[k]:.2f} m "
-                      f"({_statistic(test)} = {value:.1f} > {float(test.critical):.2f}; "
+                      f"({_statistic(test)} = {value:.2f} > {float(test.critical):.2f}; "
                       f"alpha {test.alpha:g} for all {plural(n, 'height')}, "
                       f"{_sigma(test)} = {float(test.sigma):.3f} m)"))
     if found:
-        message = max(found)[1]
+        message = found[-1][1]          # the heights if they name one, else the positions
         if not settings.accept_blunders:
             raise Blunder(message)
         run.warnings.append(message + " (accepted: --accept-blunders)")
 
 
 def _statistic(test):
-    return "|w|" if test.statistic == "w" else "|tau|"
+    return "|w|" if test.statistic == "w" else "|t|"
 
 
 def _sigma(test):

@@ -61,8 +61,8 @@ def add_orientation_options(parser, what="the pair"):
     parser.add_argument(
         "--sigma", type=float, default=None, metavar="MM",
         help="the a-priori standard deviation of a y-parallax (mm): the residuals are tested "
-             "against it (Baarda's w); default: against the a-posteriori sigma0 (Pope's tau), "
-             "which needs two redundant readings")
+             "against it (Baarda's w); default: against their own sigma0 (Student's t, "
+             "Pope's tau test), which needs two redundant readings")
     parser.add_argument(
         "--alpha", type=float, default=ALPHA, metavar="P",
         help=f"the false-alarm probability of a blunder test, for all points together "
@@ -322,7 +322,7 @@ def _text(args, data, roles, result, out):
         if test["statistic"] is None:
             lines += ["", f"Blunder test: none ({test['reason']})."]
         else:
-            name = "|w| (a-priori σ)" if test["statistic"] == "w" else "|τ| (σ₀)"
+            name = "|w| (a-priori σ)" if test["statistic"] == "w" else "|t| (σ₀)"
             lines += ["", f"Blunder test (data snooping): largest {name} = "
                           f"{test['largest']:.2f} at point {test['point']!r}, critical value "
                           f"{test['critical']:.2f} (α = {test['alpha']:g} for all points)"]
@@ -330,7 +330,7 @@ def _text(args, data, roles, result, out):
     tested = "sigma0" in out
     head = f"  {'point':>8s} {'y* - y (mm)':>12s} {'v (mm)':>10s}"
     if tested:
-        head += f" {'r':>6s} {'w or τ':>7s}"
+        head += f" {'r':>6s} {'w or t':>7s}"
     lines += ["", "Y-parallaxes: measured y* - y, and the residual v left by the elements:",
               head]
     for i, entry in enumerate(out["points"]):
