@@ -44,6 +44,8 @@ SIX_POINT_RULES = {"flat": flat_terrain_from_bases, "mountain": mountain_terrain
 """The approximations of sections 6 and 7 from the six points of section 4: (15), (18)."""
 DIVERGED_MM = 1000.0
 """A remaining y-parallax above this (mm) means the approximation has run away."""
+BAND = 0.01
+"""Points within a band narrower than this share of their extent count as on one line."""
 ZERO_MM = 1e-3
 """A base b_i or the distance d below this (mm, the reading unit of a stereocomparator) is
 zero: (15) and (18) divide by them."""
@@ -352,11 +354,17 @@ def degenerate_geometry(x, y, x_star, y_star):
         return ("every point has the same x on both pictures (zero bases x - x*): the two "
                 "pictures are not a stereo pair")
     for name, (u, v) in (("left", (x, y)), ("right", (x_star, y_star))):
-        centred = np.stack([u - u.mean(), v - v.mean()])
-        off_line = np.linalg.svd(centred, compute_uv=False)[-1] / np.sqrt(n)
-        if off_line < ZERO_MM:
+        centred = np.stack([u - u.mean(), v - v.mean()], axis=-1)
+        direction = np.linalg.svd(centred, full_matrices=False)[2][-1]
+        width = 2 * np.abs(centred @ direction).max()
+        extent = np.linalg.norm(centred, axis=-1).max() * 2
+        if width < ZERO_MM:
             return (f"all {n} points lie on one straight line in the {name} picture; the "
                     f"five elements need points spread over the overlap")
+        if width < BAND * extent:
+            return (f"all {n} points lie within a band {width:.3f} mm wide about one "
+                    f"straight line in the {name} picture; the five elements need points "
+                    f"spread over the overlap")
     return ("the points do not determine the five elements (the normal equations of (14) "
             "are singular): spread at least five points over the overlap, not on one line")
 

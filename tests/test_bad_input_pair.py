@@ -39,6 +39,13 @@ def jerie(capsys, *args):
     return status, out, err
 
 
+def numbers(out):
+    """The JSON output of ``jerie pair`` without the file's name."""
+    result = json.loads(out)
+    result.pop("file")
+    return result
+
+
 def bad(capsys, *args, status=2):
     """The one stderr line of a failing run (exit ``status``, nothing on stdout)."""
     code, out, err = jerie(capsys, *args)
@@ -162,7 +169,7 @@ def test_unknown_columns_are_a_warning(capsys, tmp_path, good):
         f"remark (the known ones are point,x_left,y_left,x_right,y_right,gruber)"]
     plain_status, plain, _ = jerie(capsys, "pair", path, "--focal", 152, "--json")
     assert plain_status == 0
-    assert json.loads(out) == json.loads(plain)          # the same numbers
+    assert numbers(out) == numbers(plain)                # the same numbers
     with pytest.warns(JerieWarning, match="ignoring unknown columns operator"):
         read_pair(extra)
 
@@ -544,8 +551,7 @@ def test_accepted_file_variants_parse_to_the_same_numbers(capsys, tmp_path, good
     same_numbers(read_pair(other), read_pair(path))
     status, out, err = jerie(capsys, "pair", other, "--focal", 152, "--json")
     assert status == 0 and err == ""
-    assert json.loads(out) == json.loads(jerie(capsys, "pair", path, "--focal", 152,
-                                               "--json")[1])
+    assert numbers(out) == numbers(jerie(capsys, "pair", path, "--focal", 152, "--json")[1])
 
 
 # --- no convergence -----------------------------------------------------------------------

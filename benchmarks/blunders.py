@@ -1,0 +1,99 @@
+"""The statistics of the blunder tests and of the precision, measured on synthetic pairs.
+
+Prints, for the general method on noisy pairs (5 micrometres on every picture coordinate):
+
+* the agreement of the reported standard errors with the spread of the estimates over
+  repetitions of one pair (ratio per element);
+* the false-alarm rate of data snooping on noise-only pairs at several point counts, with
+  the a-posteriori sigma0 (Student's t) and with the a-priori sigma (w), at alpha = 0.001;
+* the share of pairs in which a single blunder of a given size (in units of the sigma of a
+  y-parallax) is detected and correctly named.
+
+``python benchmarks/blunders.py [--trials N]`` (default 400 pairs per figure).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from jerie.pair import orient_pair
+from jerie.settings import Settings
+from jerie.synthetic import synthetic_pair
+
+NOISE = 0.005
+SIGMA_P = NOISE * np.sqrt(2)        # y* - y: two readings
+
+
+def batch(n_points, trials, seed, same_pair=False):
+    """``trials`` noisy pairs of ``n_points`` points (one geometry repeated if
+    ``same_pair``)."""
+    if same_pair:
+        one = synthetic_pair(seed=seed, relief=0.2, extra_points=n_points - 6)
+        rng = np.random.default_rng(seed + 1)
+        pairs = synthetic_pair(seed=seed, relief=0.2, extra_points=n_points - 6,
+                               n_models=trials)
+        for name in ("x", "y", "x_star", "y_star"):
+            setattr(pairs, name, np.broadcast_to(getattr(one, name), (trials, n_points))
+                    + rng.normal(0, NOISE, (trials, n_points)))
+        pairs.elements = one.elements
+        return pairs
+    return synthetic_pair(seed=seed, relief=0.2, extra_points=n_points - 6, noise=NOISE,
+                          n_models=trials)
+
+
+def orient(pairs, **settings):
+    result = orient_pair(pairs.x, pairs.y, pairs.x_star, pairs.y_star, pairs.f,
+                         tolerance=1e-8, max_iterations=100)
+    return result, result.assess(Settings(**settings))
+
+
+def agreement(trials, n_points=20, seed=11):
+    """Reported standard errors (with the true sigma) over the spread of the estimates."""
+    pairs = batch(n_points, trials, seed, same_pair=True)
+    result, assessment = orient(pairs)
+    estimates = result.elements.stack()[result.converged]
+    spread = estimates.std(axis=0, ddof=1)
+    reported = np.sqrt(np.mean(assessment.precision.errors(SIGMA_P)[result.converged] ** 2,
+                               axis=0))
+    sigma0 = np.sqrt(np.mean(assessment.precision.sigma0[result.converged] ** 2))
+    return reported / spread, sigma0 / SIGMA_P
+
+
+def false_alarms(trials, n_points, seed, sigma=None):
+    pairs = batch(n_points, trials, seed)
+    result, assessment = orient(pairs, sigma=sigma)
+    return float(np.mean(assessment.test.rejected[result.converged]))
+
+
+def detection(trials, n_points, size, seed, sigma=None):
+    """Share of pairs where a blunder of ``size`` sigma at point 10 is named."""
+    pairs = batch(n_points, trials, seed)
+    pairs.y_star[:, 9] += size * SIGMA_P
+    result, assessment = orient(pairs, sigma=sigma)
+    named = assessment.test.rejected & (assessment.test.worst == 9)
+    return float(np.mean(named[result.converged]))
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--trials", type=int, default=400)
+    args = parser.parse_args(argv)
+    ratio, s0 = agreement(args.trials)
+    print(f"reported / observed standard errors over {args.trials} repetitions of one "
+          f"20-point pair: " + ", ".join(f"{r:.3f}" for r in ratio)
+          + f"; rms sigma0 / true sigma {s0:.3f}")
+    for n in (10, 100, 1000, 10000):
+        trials = max(20, args.trials * 10 // max(n, 10)) if n > 100 else args.trials
+        print(f"false alarms, {n:>5d} points, {trials} noise-only pairs: "
+              f"a posteriori {false_alarms(trials, n, 100 + n):.4f}, a priori "
+              f"{false_alarms(trials, n, 200 + n, sigma=SIGMA_P):.4f} (alpha 0.001)")
+    for size in (4, 6, 8, 12):
+        print(f"a blunder of {size:>2d} sigma at one of 30 points named in "
+              f"{detection(args.trials, 30, size, 300 + size):.3f} of {args.trials} pairs "
+              f"(a posteriori)")
+
+
+if __name__ == "__main__":
+    main()

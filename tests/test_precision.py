@@ -1,0 +1,130 @@
+"""The precision of a pair (the orientation as a least-squares adjustment), the blunder
+tests and the false fixed point, on synthetic pairs with known truth (benchmark-style
+checks, not timed: benchmarks/blunders.py prints the same figures at more trials)."""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from jerie.blunders import critical_value
+from jerie.errors import GeometryError
+from jerie.pair import orient_pair
+from jerie.projection import project
+from jerie.settings import Settings
+from jerie.synthetic import synthetic_pair
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+from blunders import SIGMA_P, agreement, batch, detection, false_alarms  # noqa: E402
+
+from test_properties import FALSE_FIXED_POINT  # noqa: E402
+
+
+def test_standard_errors_agree_with_the_spread_of_the_estimates():
+    """Over 300 noisy repetitions of one 20-point pair the standard errors computed from
+    the true sigma agree with the observed spread of each element within 15 %, and the
+    a-posteriori sigma0 with the true sigma within 5 % (measured: 1-8 %, 1 %)."""
+    ratio, sigma0 = agreement(300)
+    assert np.all(np.abs(ratio - 1) < 0.15), ratio
+    assert abs(sigma0 - 1) < 0.05
+
+
+@pytest.mark.parametrize("method", ["flat", "mountain"])
+def test_six_point_precision_has_redundancy_one(method):
+    """The six-point solutions: redundancy 1, the redundancy numbers sum to one degree of
+    freedom, and the standard errors from the true sigma agree with the spread (20 %: the
+    flat rule's weighting is not the readings')."""
+    pairs = batch(6, 300, 5, same_pair=True)
+    result = orient_pair(pairs.x, pairs.y, pairs.x_star, pairs.y_star, pairs.f, method=method,
+                         roles=np.arange(6), tolerance=1e-8, max_iterations=100)
+    precision = result.precision
+    assert precision.redundancy == 1
+    np.testing.assert_allclose(precision.degrees_of_freedom, 1, atol=0.1)
+    spread = result.elements.stack()[result.converged].std(axis=0, ddof=1)
+    reported = np.sqrt(np.mean(precision.errors(SIGMA_P)[result.converged] ** 2, axis=0))
+    assert np.all(np.abs(reported / spread - 1) < 0.2), reported / spread
+
+
+def test_correlations_are_a_correlation_matrix():
+    pair = synthetic_pair(seed=3, relief=0.2, extra_points=20, noise=0.005)
+    result = orient_pair(pair.x, pair.y, pair.x_star, pair.y_star, pair.f)
+    c = result.precision.correlations
+    np.testing.assert_allclose(np.diag(c), 1, atol=1e-12)
+    np.testing.assert_allclose(c, c.T, atol=1e-12)
+    assert np.all(np.linalg.eigvalsh(c) > 0)
+
+
+def test_the_batch_gives_the_statistics_of_each_pair():
+    pairs = synthetic_pair(seed=4, relief=0.2, extra_points=10, noise=0.005, n_models=3)
+    together = orient_pair(pairs.x, pairs.y, pairs.x_star, pairs.y_star, pairs.f).precision
+    for m in range(3):
+        alone = orient_pair(pairs.x[m], pairs.y[m], pairs.x_star[m], pairs.y_star[m],
+                            pairs.f).precision
+        np.testing.assert_allclose(together.sigma0[m], alone.sigma0, rtol=1e-9)
+        np.testing.assert_allclose(together.standard_errors[m], alone.standard_errors,
+                                   rtol=1e-6)
+
+
+@pytest.mark.parametrize("n_points", [10, 100, 2000])
+def test_noise_alone_passes_at_any_point_count(n_points):
+    """False alarms of data snooping on noise-only pairs stay at alpha = 0.001 (Bonferroni
+    over the points): at most 1 % of the pairs here (measured 0-0.15 % on 2000 pairs)."""
+    trials = 200 if n_points <= 100 else 10
+    assert false_alarms(trials, n_points, 40 + n_points) <= 0.01
+    assert false_alarms(trials, n_points, 50 + n_points, sigma=SIGMA_P) <= 0.01
+
+
+def test_the_critical_value_grows_slowly_with_the_points():
+    # the normal quantiles of 0.001/20 and 0.001/20000 (tables: 3.891, 5.327)
+    assert critical_value(0.001, 10) == pytest.approx(3.891, abs=0.001)
+    assert critical_value(0.001, 10_000) == pytest.approx(5.327, abs=0.001)
+    assert critical_value(0.001, 100, redundancy=95) > critical_value(0.001, 100)
+
+
+def test_a_blunder_of_twelve_sigma_is_named():
+    """Measured (benchmarks/blunders.py): 4 sigma in 18 %, 6 in 72 %, 8 in 96 %, 12 in all
+    of 300 pairs of 30 points."""
+    assert detection(100, 30, 12, 7) >= 0.98
+    assert detection(100, 30, 4, 8) < 0.5                 # the test is not a free lunch
+
+
+@pytest.mark.parametrize("method", ["general", "mountain"])
+def test_the_false_fixed_point_is_caught_without_a_limit(method):
+    """The known six-point false fixed point (tests/test_properties.py): no sigma, no
+    --max-parallax; the rigorous solution from the approximation's elements leaves far
+    smaller y-parallaxes, and the result is refused."""
+    pair = synthetic_pair(**FALSE_FIXED_POINT)
+    result = orient_pair(pair.x, pair.y, pair.x_star, pair.y_star, pair.f, method=method,
+                         roles=pair.roles, tolerance=1e-10, max_iterations=100)
+    assessment = result.assess(Settings())
+    assert bool(result.converged) and bool(assessment.false_fixed_point)
+    assert assessment.reason() == "false fixed point"
+    np.testing.assert_allclose(assessment.rigorous_elements.stack(), pair.elements.stack(),
+                               atol=1e-8)
+
+
+def test_no_false_fixed_point_on_honest_noisy_six_point_pairs():
+    for method in ("general", "mountain", "flat"):
+        pairs = synthetic_pair(seed=12, relief=0.3, noise=0.005, max_angle=0.1,
+                               max_base_ratio=0.1, n_models=300)
+        result = orient_pair(pairs.x, pairs.y, pairs.x_star, pairs.y_star, pairs.f,
+                             method=method, roles=pairs.roles, max_iterations=100)
+        flagged = result.assess(Settings()).false_fixed_point[result.converged]
+        assert not flagged.any(), method
+
+
+@pytest.mark.parametrize("band", [0.0, 0.01])
+def test_points_within_a_narrow_band_are_refused(band):
+    """Twelve points of flat terrain along one line across the overlap (a line on the
+    ground), within a band of 0 or 0.01 mm: the normal equations of (14) are too badly
+    conditioned to fix the five elements."""
+    f, Z, bx = 152.0, 1500.0, 900.0
+    rng = np.random.default_rng(0)
+    x = np.linspace(-10.0, 100.0, 12)
+    y = 0.3 * x + band * rng.uniform(-0.5, 0.5, 12)
+    X, Y = x * Z / f, -y * Z / f
+    seen = project(X, Y, np.full(12, Z), bx, 10.0, -5.0, 0.01, -0.02, 0.015, f)
+    with pytest.raises(GeometryError, match="12 points lie (on|within a band 0.0.. mm wide "
+                                            "about) one straight line in the left picture"):
+        orient_pair(x, y, seen.x_star, seen.y_star, f)
