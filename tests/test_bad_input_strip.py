@@ -205,7 +205,7 @@ def test_model_with_too_few_common_points(capsys, tmp_path, files, truth, method
     path = frame_file(tmp_path, "few.csv",
                       frame[(frame.photo != "101") | frame.point.isin(keep)])
     line = strip(capsys, path, control, "--method", method)
-    assert line == (f"jerie: {path}: model 101-102 has {needs - 1} point(s) common to both "
+    assert line == (f"jerie: {path}: model 101-102 has {needs - 1} points common to both "
                     f"photographs; the {method} method needs at least {needs}")
 
 
@@ -216,7 +216,7 @@ def test_photographs_out_of_strip_order(capsys, tmp_path, files, truth):
     path = frame_file(tmp_path, "order.csv", pd.concat([frame[frame.photo == p] for p in order]))
     assert strip(capsys, path, control) == (
         f"jerie: {path}: unknown photo order: photographs '101' and '103' follow each other "
-        f"in the file but have 4 point(s) in common, while '101' and '102' have 10; the strip "
+        f"in the file but have 4 points in common, while '101' and '102' have 10; the strip "
         f"order is the order in which photographs first appear in the file")
 
 
@@ -314,7 +314,7 @@ def test_too_few_control_points_for_the_scale(capsys, tmp_path, files, truth):
     photos, _, _, _ = files
     path = frame_file(tmp_path, "c.csv", truth.control_frame(["2.3"]))
     assert strip(capsys, photos, path) == (
-        f"jerie: {path}: 1 control point(s) in the first model 101-102 (measured on both "
+        f"jerie: {path}: 1 control point in the first model 101-102 (measured on both "
         f"photographs); the scale from spatial distances needs two, and Phi, Omega, h0 need "
         f"three heights")
 
@@ -331,9 +331,12 @@ def test_control_heights_on_one_line(capsys, tmp_path, files, truth):
     photos, _, _, _ = files
     # the three points of section 4 on the principal vertical of photograph 101
     path = frame_file(tmp_path, "c.csv", truth.control_frame(["1.1", "1.3", "1.5"]))
-    assert strip(capsys, photos, path) == (
-        f"jerie: {path}: the first model 101-102: the control heights lie on one straight "
-        f"line; Phi and Omega need three not on a line")
+    line = strip(capsys, photos, path)
+    assert line.startswith(
+        f"jerie: {path}: the first model 101-102: the control heights of '1.1', '1.3' and "
+        f"'1.5' lie within a band 0.00 m wide about one straight line, narrower than 0.05 of "
+        f"the model's extent (")
+    assert line.endswith("m); Phi and Omega need three heights well off a line")
 
 
 def test_control_point_on_one_photograph_only(capsys, tmp_path, files, truth):

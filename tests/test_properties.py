@@ -18,7 +18,9 @@ six-point pairs for the general and the flat method, rarer for the mountain meth
 10,000 pairs of seven to fourteen points. The paper's own test catches it: it repeats the
 approximation "until the remaining ordinate differences (y-parallaxes) are within the
 required tolerances", so such a result is not accepted (``jerie pair --max-parallax``, exit
-status 3). With five points (no redundant reading) the relative orientation has several
+status 3); and without any limit the rigorous solution of the same readings, started from
+the approximation's elements, shows it (jerie.blunders: it leaves far smaller y-parallaxes;
+exit status 3 by default). With five points (no redundant reading) the relative orientation has several
 exact solutions, and converging on another one is not a fault of the method.
 """
 
@@ -171,17 +173,27 @@ def test_known_false_fixed_point(method):
 
 
 def test_known_false_fixed_point_exits_3(tmp_path):
-    """Through the command line with its default required tolerance (0.02 mm) and a
-    stricter one: the false fixed point of the general method is exit status 3."""
+    """Through the command line, with its defaults (no --max-parallax, no --sigma: the
+    rigorous solution started from the approximation's elements shows the false fixed
+    point) and with a strict absolute limit: exit status 3, one line, nothing on stdout;
+    with --accept-blunders a warning and the result."""
     from conftest import run_jerie
 
     pair = synthetic_pair(**FALSE_FIXED_POINT)
     path = tmp_path / "false.csv"
     pair.write_csv(path, decimals=12)
+    for extra in ((), ("--max-parallax", "0.001"), ("--method", "mountain")):
+        done = run_jerie("pair", path, "--focal", pair.f, "--tolerance", "1e-10",
+                         "--max-iterations", "100", *extra)
+        assert done.returncode == 3, done.stderr
+        assert done.stdout == "" and len(done.stderr.splitlines()) == 1
+        assert done.stderr.startswith(f"jerie: {path}: the approximation settled on a false "
+                                      f"fixed point")
     done = run_jerie("pair", path, "--focal", pair.f, "--tolerance", "1e-10",
-                     "--max-iterations", "100", "--max-parallax", "0.001")
-    assert done.returncode == 3, done.stderr
-    assert "above --max-parallax 0.001 mm" in done.stderr
+                     "--max-iterations", "100", "--accept-blunders")
+    assert done.returncode == 0 and "Elements:" in done.stdout
+    assert done.stderr.startswith(f"jerie: warning: {path}: the approximation settled on a "
+                                  f"false fixed point")
 
 
 def test_the_false_fixed_point_is_not_a_solution():

@@ -35,7 +35,9 @@ def test_json_output_is_the_strip(strip_files):
     assert [p["photo"] for p in out["photos"]] == truth.photos
     assert set(out["photos"][0]) == {"photo", "X0", "Y0", "Z0", "omega", "phi", "kappa"}
     assert [m["left"] for m in out["models"]] == truth.photos[:-1]
-    assert set(out["models"][0]) == {"left", "right", "iterations", "bx", "by", "bz"}
+    assert set(out["models"][0]) == {"left", "right", "iterations", "bx", "by", "bz", "sigma0",
+                                     "max_abs_p", "points", "transfer", "remaining_parallaxes",
+                                     "redundancy", "standard_errors"}
     # one per point, in the order of first appearance in the file
     assert [p["point"] for p in out["points"]] == list(pd.unique(truth.observations.point))
     assert sorted(p["point"] for p in out["points"]) == sorted(truth.point_names)
@@ -68,8 +70,10 @@ def test_text_output_has_the_tables(strip_files):
     _, photos, control = strip_files
     done = run_jerie("strip", photos, "--focal", 152, "--control", control)
     assert done.returncode == 0, done.stderr
-    for text in ("System:", "Phi =", "Omega =", "h0 =", "Models", "Photographs",
-                 "Strip coordinates", "bx", "X0", "kappa", "spread"):
+    for text in ("System:", "Φ =", "Ω =", "h0 =", "Models", "Photographs",
+                 "Strip coordinates", "bx (m)", "X0 (m)", "κ (rad)", "spread (m)", "σ₀ (mm)",
+                 "max |p| (mm)", "control heights: σ₀ =", "control distances (scale): σ₀ =",
+                 "remaining y-parallaxes (mm)", "scale transfer from"):
         assert text in done.stdout
 
 
@@ -105,10 +109,10 @@ def test_model_with_too_few_common_points(strip_files, tmp_path):
     drop = (frame.photo == "104") & frame.point.isin(["3.e1", "3.e2", "3.e3", "3.3", "3.5"])
     path = rewrite(tmp_path / "few.csv", frame[~drop])
     line = bad(path, control)
-    assert line.startswith(f"jerie: {path}: model 103-104 has 4 point(s) common to both")
+    assert line.startswith(f"jerie: {path}: model 103-104 has 4 points common to both")
     assert "needs at least 5" in line
     line = bad(path, control, "--method", "mountain")
-    assert "model 103-104 has 4 point(s)" in line and "needs at least 6" in line
+    assert "model 103-104 has 4 points" in line and "needs at least 6" in line
 
 
 def test_no_point_for_the_scale_transfer(strip_files, tmp_path):
@@ -128,7 +132,7 @@ def test_too_few_control_points(strip_files, tmp_path):
     truth, photos, _ = strip_files
     one = rewrite(tmp_path / "one.csv", truth.control_frame(["1.1"]))
     line = bad(photos, one)
-    assert line.startswith(f"jerie: {one}: 1 control point(s) in the first model 101-102")
+    assert line.startswith(f"jerie: {one}: 1 control point in the first model 101-102")
     assert "scale from spatial distances needs two" in line
     two = rewrite(tmp_path / "two.csv", truth.control_frame(["1.1", "2.3"]))
     line = bad(photos, two)
@@ -136,7 +140,7 @@ def test_too_few_control_points(strip_files, tmp_path):
                            f"Phi, Omega and h0 need three")
     # control points outside the first model do not count
     late = rewrite(tmp_path / "late.csv", truth.control_frame(["1.1", "3.1", "4.1", "5.1"]))
-    assert "1 control point(s) in the first model" in bad(photos, late)
+    assert "1 control point in the first model" in bad(photos, late)
 
 
 def test_control_point_on_one_photograph_only(strip_files, tmp_path):
