@@ -385,7 +385,7 @@ def test_model_not_converging(capsys, files):
     assert [h["iteration"] for h in history] == [0, 1]
     last = ", ".join(f"{h['max_abs_p']:.3g}" for h in history)
     message = (f"jerie: {photos}: model 101-102: the approximation did not converge in 1 "
-               f"iterations; largest |p| (mm) in the last iterations: {last}")
+               f"iteration; largest |p| (mm) in the last iterations: {last}")
     assert err.splitlines() == [message]
     assert report["message"] == message[len("jerie: "):]
     # text output: nothing on stdout, the same line on stderr
@@ -400,7 +400,7 @@ def test_model_not_converging_python_api(truth):
     assert error.value.model == ("101", "102")
     assert error.value.exit_status == 3
     assert str(error.value).startswith("PHOTOS.csv: model 101-102: the approximation did not "
-                                       "converge in 1 iterations; largest |p| (mm) in the "
+                                       "converge in 1 iteration; largest |p| (mm) in the "
                                        "last iterations: ")
 
 

@@ -14,7 +14,7 @@ from ..settings import LEVELLINGS
 from ..strip import form_strip
 from ..wording import plural
 from .pair import (CONVENTIONS, add_orientation_options, check_options, history_records,
-                   history_text, history_frame, settings_of)
+                   settings_of)
 
 
 def add_parser(sub):
@@ -206,10 +206,6 @@ def run(args):
         if args.json:
             print(json.dumps(not_converged_report(error, args.convention), indent=2,
                              allow_nan=False))
-        elif isinstance(error.result, PairResult):
-            print(f"Model {error.model[0]}-{error.model[1]}: successive approximation "
-                  f"(section 12):\n" + history_text(history_frame(error.result,
-                                                                    args.convention)))
         raise
     out = in_convention(_clean(strip.to_dict()), args.convention)
     if args.json:
