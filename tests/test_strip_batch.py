@@ -8,6 +8,7 @@ import pytest
 
 from jerie.hand.desk import DeskCalculator
 from jerie.errors import InputError, NotConverged
+from jerie.settings import Settings
 from jerie.strip import form_strip
 from jerie.synthetic_strip import synthetic_strip
 
@@ -133,6 +134,15 @@ def test_a_strip_that_fails_is_reported_and_the_others_are_right(photo, point, m
     assert np.isnan(sb.coordinates[bad]).all() and np.isnan(sb.centres[bad]).all()
     assert np.isnan(sb.first.levelling.h0[bad])
     assert all(np.isnan(np.asarray(m.Z)[bad]).all() for m in sb.models)
+    # marked failed with the reason, nothing of another strip in its relative orientations
+    assert sb.reasons[bad] == f"model {model}: a remaining y-parallax above the limit"
+    assert [r is None for r in sb.reasons] == [i != bad for i in range(N_STRIPS)]
+    for m in sb.models:
+        assert np.isnan(m.pair.elements.stack()[bad]).all()
+        assert np.isnan(np.asarray(m.pair.parallaxes)[bad]).all()
+        assert not m.pair.converged[bad]
+        assert np.isnan(m.pair.precision.sigma0[bad])
+        assert np.isfinite(np.delete(m.pair.precision.sigma0, bad)).all()
     for i in range(N_STRIPS):
         one = truth.strip(i)
         if i == bad:
@@ -144,6 +154,18 @@ def test_a_strip_that_fails_is_reported_and_the_others_are_right(photo, point, m
             continue
         assert_same(sb, i, form_strip(one.observations, one.f, one.control_frame(),
                                       max_parallax=0.05))
+
+
+def test_the_blunder_tests_mark_a_strip_of_a_batch_failed():
+    """With the tests of the settings (check), a blunder of 0.05 mm in one reading of one
+    strip (10 sigma of a y-parallax) marks that strip failed, with the reason."""
+    truth = synthetic_strip(n_photos=4, seed=5, relief=0.2, extra_points=4, noise=0.003,
+                            n_strips=N_STRIPS)
+    readings = blundered(truth, 1, "103", "3.e1", mm=0.05)
+    sb = form_strip(truth.observations, truth.f, truth.control_frame(), readings=readings,
+                    ground=truth.control_ground(), settings=Settings(check=True))
+    assert sb.converged.tolist() == [i != 1 for i in range(N_STRIPS)]
+    assert sb.reasons[1].endswith(": a blunder in the readings")
 
 
 def test_a_batch_in_which_every_strip_fails_raises():
