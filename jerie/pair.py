@@ -39,6 +39,7 @@ from .precision import (Precision, condition, estimation_matrix, pair_precision,
                         parallax_jacobian, rigorous)
 from .reduction import Reduction, reduce
 from .settings import METHODS, Settings
+from .wording import plural
 
 SIX_POINT_RULES = {"flat": flat_terrain_from_bases, "mountain": mountain_terrain}
 """The approximations of sections 6 and 7 from the six points of section 4: (15), (18)."""
@@ -349,7 +350,8 @@ def degenerate_geometry(x, y, x_star, y_star):
                 "bases x - x*)")
     n = x.shape[-1]
     if n < 5:
-        return f"{n} point(s) do not determine the five elements; at least five are needed"
+        return (f"{plural(n, 'point')} do not determine the five elements; at least five "
+                f"are needed")
     if np.all(np.abs(x - x_star) < ZERO_MM):
         return ("every point has the same x on both pictures (zero bases x - x*): the two "
                 "pictures are not a stereo pair")

@@ -478,7 +478,7 @@ def form_strip(observations, f, control=None, method="general", tolerance=1e-4,
         raise InputError(f"{source}: {error}") from None
     N = len(photo_names)
     if N < 2:
-        raise InputError(f"{source}: {N} photograph(s); a strip needs at least two")
+        raise InputError(f"{source}: {plural(N, 'photograph')}; a strip needs at least two")
     seen_on = np.bincount(point_codes, minlength=len(point_names))
     warnings = [f"{source}: point {point_names[i]!r} is measured on one photograph only and "
                 f"has no strip coordinates" for i in np.flatnonzero(seen_on == 1)]

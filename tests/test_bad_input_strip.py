@@ -180,7 +180,7 @@ def test_one_photograph(capsys, tmp_path, files):
     _, control, lines, _ = files
     path = write(tmp_path, "p.csv", "\n".join(lines[:11]) + "\n")       # photo 101 only
     assert strip(capsys, path, control) == (
-        f"jerie: {path}: 1 photograph(s); a strip needs at least two")
+        f"jerie: {path}: 1 photograph; a strip needs at least two")
 
 
 def test_photographs_that_share_no_points(capsys, tmp_path, files, truth):

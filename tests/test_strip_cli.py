@@ -168,7 +168,7 @@ def test_other_point_on_one_photograph_only_is_a_warning(strip_files, tmp_path):
     ("photo,point,x\n101,1,0\n", "missing column 'y'"),
     ("photo,point,x,y\n101,1,0,0\n101,1,1,1\n", "point '1' is measured twice on photograph "
                                                 "'101' (first on line 2)"),
-    ("photo,point,x,y\n101,1,0.5,1.5\n101,2,-0.5,1.0\n", "1 photograph(s); a strip needs at "
+    ("photo,point,x,y\n101,1,0.5,1.5\n101,2,-0.5,1.0\n", "1 photograph; a strip needs at "
                                                          "least two"),
 ])
 def test_malformed_photos_file(tmp_path, strip_files, content, message):
