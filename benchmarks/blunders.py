@@ -7,7 +7,10 @@ Prints, for the general method on noisy pairs (5 micrometres on every picture co
 * the false-alarm rate of data snooping on noise-only pairs at several point counts, with
   the a-posteriori sigma0 (Student's t) and with the a-priori sigma (w), at alpha = 0.001;
 * the share of pairs in which a single blunder of a given size (in units of the sigma of a
-  y-parallax) is detected and correctly named.
+  y-parallax) is detected and correctly named;
+* for the false fixed point: the share of the sum of squared remaining y-parallaxes that
+  the rigorous solution leaves, at an honest end of the approximation (the smallest over
+  noisy six-point pairs, per method) and at the known false fixed point of the tests.
 
 ``python benchmarks/blunders.py [--trials N]`` (default 400 pairs per figure).
 """
@@ -76,6 +79,37 @@ def detection(trials, n_points, size, seed, sigma=None):
     return float(np.mean(named[result.converged]))
 
 
+def rigorous_share(trials, method, tolerance=1e-4, seed=13):
+    """On noisy six-point pairs: the share flagged as a false fixed point, and the smallest
+    share S(rigorous) / S(approximation) where the rigorous solution moves a y-parallax by
+    more than ten tolerances (the other condition of the test; None if nowhere)."""
+    pairs = synthetic_pair(seed=seed, relief=0.3, noise=NOISE, max_angle=0.1,
+                           max_base_ratio=0.1, n_models=trials)
+    result = orient_pair(pairs.x, pairs.y, pairs.x_star, pairs.y_star, pairs.f, method=method,
+                         roles=pairs.roles, max_iterations=100, tolerance=tolerance)
+    _, q = result.rigorous
+    p = result.parallaxes
+    share = np.sum(q * q, axis=-1) / np.sum(p * p, axis=-1)
+    moved = result.converged & (np.abs(p - q).max(axis=-1) > 10 * tolerance)
+    flagged = result.assess(Settings()).false_fixed_point[result.converged]
+    return float(np.mean(flagged)), (float(share[moved].min()) if moved.any() else None)
+
+
+def false_fixed_point_share():
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+    from test_properties import FALSE_FIXED_POINT
+    pair = synthetic_pair(**FALSE_FIXED_POINT)
+    shares = {}
+    for method in ("general", "mountain"):
+        result = orient_pair(pair.x, pair.y, pair.x_star, pair.y_star, pair.f, method=method,
+                             roles=pair.roles, tolerance=1e-10, max_iterations=100)
+        _, q = result.rigorous
+        shares[method] = float(np.sum(q * q) / np.sum(result.parallaxes ** 2))
+    return shares
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=400)
@@ -93,6 +127,14 @@ def main(argv=None):
         print(f"a blunder of {size:>2d} sigma at one of 30 points named in "
               f"{detection(args.trials, 30, size, 300 + size):.3f} of {args.trials} pairs "
               f"(a posteriori)")
+    for method in ("general", "mountain", "flat"):
+        flagged, least = rigorous_share(args.trials, method)
+        print(f"false fixed point test, {method}, {args.trials} noisy six-point pairs: "
+              f"flagged {flagged:.4f}; where the rigorous solution moves a y-parallax by "
+              f"more than ten tolerances it leaves at least "
+              f"{'-' if least is None else f'{least:.3f}'} of the sum of squares (limit 0.01)")
+    print("at the known false fixed point it leaves: " + ", ".join(
+        f"{m} {v:.1e}" for m, v in false_fixed_point_share().items()))
 
 
 if __name__ == "__main__":

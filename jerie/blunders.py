@@ -34,11 +34,13 @@ increments from (14) zero although the remaining y-parallaxes are not a least-sq
 residual) is caught without any sigma: the rigorous least-squares solution of the same
 y-parallax equations (:func:`jerie.precision.rigorous`, exact derivatives of the reduction),
 started from the approximation's elements, would move the elements and leave far smaller
-y-parallaxes. At an honest end of the approximation it moves them by a fraction of their
-standard errors (the approximation is a least-squares solution with approximate
-derivatives) and leaves nearly the same sum of squares: measured, at least a quarter of it
-for the flat method, nine tenths for the general and mountain methods, on noisy six-point
-pairs; at the known false fixed point 1e-24 of it.
+y-parallaxes: less than 1 % of their sum of squares, with a y-parallax changed by more than
+ten tolerances of the approximation. At an honest end of the approximation (a least-squares
+solution with approximate derivatives) the rigorous solution changes the y-parallaxes by
+about the tolerance (the rest of the approximation), or where it changes them more, leaves
+most of the sum of squares (measured by ``benchmarks/blunders.py`` on noisy six-point pairs
+at 30 % relief: at least 0.23 of it for the flat method, 0.9 for the mountain method, no
+pair flagged); at the known false fixed point it leaves 1e-24 of it.
 """
 
 from __future__ import annotations

@@ -110,7 +110,7 @@ class PairResult:
     def rigorous(self):
         """(Elements, remaining y-parallaxes) of the rigorous least-squares solution of the
         same readings started from the final elements (:func:`jerie.precision.rigorous`)."""
-        return rigorous(*self._readings(), self.elements)
+        return rigorous(*self._readings(), self.elements, jacobian=self.jacobian)
 
     def _readings(self):
         if self.inputs is None:

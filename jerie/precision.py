@@ -155,16 +155,19 @@ def condition(J):
         return s[..., -1] / s[..., 0]
 
 
-def rigorous(x, y, x_star, y_star, f, elements, iterations=20, tolerance=1e-12):
+def rigorous(x, y, x_star, y_star, f, elements, iterations=20, tolerance=1e-12,
+             jacobian=None):
     """The rigorous least-squares solution of the y-parallax equations: Gauss-Newton with
-    the exact derivatives of the reduction (8)-(13), started from ``elements``.
+    the exact derivatives of the reduction (8)-(13), started from ``elements`` (with
+    ``jacobian`` there, if known), until no element changes by more than ``tolerance``.
 
     It is the solution the approximation of section 12 tends to, except that (14) only
     approximates the derivatives. Returns (Elements, remaining y-parallaxes) (batched).
     """
     e = np.asarray(elements.stack(), dtype=float).copy()
-    for _ in range(iterations):
-        J = parallax_jacobian(x, y, x_star, y_star, f, Elements.from_array(e))
+    for iteration in range(iterations):
+        J = (jacobian if iteration == 0 and jacobian is not None else
+             parallax_jacobian(x, y, x_star, y_star, f, Elements.from_array(e)))
         p = remaining_parallaxes(x, y, x_star, y_star, f, e)
         scale = np.sqrt(np.sum(J * J, axis=-2))
         Js = J / scale[..., None, :]
