@@ -214,29 +214,23 @@ def test_strip_json_carries_the_precision(strip_files):
     assert 0 < a["heights"]["sigma0"] < 0.3 and 0 < a["distances"]["sigma0"] < 0.3
 
 
-def test_a_control_height_blunder_is_named(strip_files, tmp_path):
+@pytest.mark.parametrize("point, column, size, what, statistic", [
+    ("2.3", "Z", 100.0, "height", "|t| = "),         # the issue's 100 m in a height
+    ("1.5", "X", 500.0, "coordinates", "F = "),      # and 500 m in plan
+    ("1.5", "X", 5.0, "coordinates", "F = ")])
+def test_a_control_blunder_is_named(strip_files, tmp_path, point, column, size, what,
+                                    statistic):
+    """Before, both were accepted with exit status 0."""
     _, photos, _, frame = strip_files
     bad = frame.copy()
-    bad.loc[bad.point == "2.3", "Z"] += 100.0
-    path = control_file(bad, tmp_path / "height.csv")
-    line = refused(strip(photos, path), 3, f"jerie: {path}: the first model 101-102: control "
-                                           f"point '2.3' is probably a blunder in its height")
-    assert "|t| = " in line
+    bad.loc[bad.point == point, column] += size
+    path = control_file(bad, tmp_path / "bad.csv")
+    start = (f"jerie: {path}: the first model 101-102: control point {point!r} is probably "
+             f"a blunder in its {what}")
+    assert statistic in refused(strip(photos, path), 3, start)
     done = strip(photos, path, "--accept-blunders")
     assert done.returncode == 0 and "Strip coordinates" in done.stdout
-    assert done.stderr.startswith(f"jerie: warning: {path}: the first model 101-102: control "
-                                  f"point '2.3' is probably a blunder in its height")
-
-
-def test_a_control_position_blunder_is_named(strip_files, tmp_path):
-    _, photos, _, frame = strip_files
-    bad = frame.copy()
-    bad.loc[bad.point == "1.5", "X"] += 500.0
-    path = control_file(bad, tmp_path / "plan.csv")
-    line = refused(strip(photos, path), 3, f"jerie: {path}: the first model 101-102: control "
-                                           f"point '1.5' is probably a blunder in its "
-                                           f"coordinates")
-    assert "F = " in line
+    assert done.stderr.startswith(start.replace("jerie: ", "jerie: warning: "))
 
 
 def test_control_on_the_principal_vertical_is_refused(strip_files, tmp_path):

@@ -39,6 +39,7 @@ from jerie.projection import project, rotate_kappa, rotate_omega, rotate_phi
 from jerie.reduction import reduce, reduce_rotations
 from jerie.rigorous import orient_coplanarity
 from jerie.rotation import rotation_matrix
+from jerie.settings import Settings
 from jerie.synthetic import point_at_depth, synthetic_pair
 
 from domain import (FLYING_HEIGHT, HALF_FORMAT, angle, coordinate, depth_factor, focal,
@@ -205,3 +206,34 @@ def test_the_false_fixed_point_is_not_a_solution():
     general = orient_pair(pair.x, pair.y, pair.x_star, pair.y_star, pair.f, tolerance=1e-10,
                           max_iterations=100)
     assert bool(general.converged) and 1e-3 < np.abs(general.parallaxes).max() < 0.1
+
+
+@settings(max_examples=150, deadline=None)
+@given(noise_free_pairs(six_points=True), st.sampled_from(["general", "mountain", "flat"]))
+def test_without_a_limit_the_tests_refuse_what_is_not_recovered(case, method):
+    """No max_parallax, no sigma: a converged result that passes the tests of
+    :meth:`jerie.pair.PairResult.assess` (the false fixed point by the rigorous solution,
+    the geometry, the residuals) has the true elements; one refused as a false fixed point
+    has wrong elements, and the rigorous solution the true ones."""
+    f, elements, x, y, x_star, y_star = case
+    try:
+        result = orient_pair(x, y, x_star, y_star, f, method=method,
+                             roles=np.arange(6), tolerance=1e-10, max_iterations=100)
+    except GeometryError:
+        event("GeometryError")
+        return
+    if not bool(result.converged):
+        event("not converged")
+        return
+    assessment = result.assess(Settings())
+    if bool(assessment.failed):
+        event(f"{method}: refused ({assessment.reason()})")
+        if assessment.reason() == "false fixed point":       # and rightly: wrong elements
+            wrong = np.abs(result.elements.stack() - elements.stack()).max()
+            assert wrong > 1e-6
+            np.testing.assert_allclose(assessment.rigorous_elements.stack(),
+                                       elements.stack(), rtol=0, atol=1e-6)
+        return
+    np.testing.assert_allclose(np.asarray(result.elements.stack()),
+                               np.asarray(elements.stack()), rtol=0, atol=1e-7)
+    event(f"{method}: recovered")
