@@ -75,6 +75,12 @@ class PairResult:
     remaining y-parallax within ``max_parallax``; True when none was given), ``accepted``
     (both), ``history`` as a DataFrame (a row per approximation, and per model for a
     batch), ``steps`` every approximation in full when asked for (``keep_steps=True``).
+
+    In float64, ``inputs`` keeps the readings (x, y, x*, y*, f) and ``roles`` the six
+    points, so that the precision can be computed when asked for: :attr:`precision`
+    (sigma0, standard errors, correlations, residuals: :mod:`jerie.precision`),
+    :attr:`rigorous` (the rigorous solution from the final elements), :meth:`assess` (the
+    tests of the result: :mod:`jerie.blunders`), each batched like the elements.
     """
 
     elements: Elements

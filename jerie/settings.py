@@ -10,7 +10,7 @@ a blunder test is still returned (``accept_blunders``).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 METHODS = ("flat", "mountain", "general")
 """The approximate elements of sections 6, 7 and the least-squares solution of (14)."""
@@ -54,7 +54,3 @@ class Settings:
     levelling: str = "exact"
     level_tolerance: float = 1e-12
     keep_steps: bool = False
-
-    def but(self, **changes) -> "Settings":
-        """These settings with ``changes``."""
-        return replace(self, **changes)
