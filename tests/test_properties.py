@@ -18,7 +18,9 @@ six-point pairs for the general and the flat method, rarer for the mountain meth
 10,000 pairs of seven to fourteen points. The paper's own test catches it: it repeats the
 approximation "until the remaining ordinate differences (y-parallaxes) are within the
 required tolerances", so such a result is not accepted (``jerie pair --max-parallax``, exit
-status 3). With five points (no redundant reading) the relative orientation has several
+status 3); and without any limit the rigorous solution of the same readings, started from
+the approximation's elements, shows it (jerie.blunders: it leaves far smaller y-parallaxes;
+exit status 3 by default). With five points (no redundant reading) the relative orientation has several
 exact solutions, and converging on another one is not a fault of the method.
 """
 
@@ -37,6 +39,7 @@ from jerie.projection import project, rotate_kappa, rotate_omega, rotate_phi
 from jerie.reduction import reduce, reduce_rotations
 from jerie.rigorous import orient_coplanarity
 from jerie.rotation import rotation_matrix
+from jerie.settings import Settings
 from jerie.synthetic import point_at_depth, synthetic_pair
 
 from domain import (FLYING_HEIGHT, HALF_FORMAT, angle, coordinate, depth_factor, focal,
@@ -171,17 +174,27 @@ def test_known_false_fixed_point(method):
 
 
 def test_known_false_fixed_point_exits_3(tmp_path):
-    """Through the command line with its default required tolerance (0.02 mm) and a
-    stricter one: the false fixed point of the general method is exit status 3."""
+    """Through the command line, with its defaults (no --max-parallax, no --sigma: the
+    rigorous solution started from the approximation's elements shows the false fixed
+    point) and with a strict absolute limit: exit status 3, one line, nothing on stdout;
+    with --accept-blunders a warning and the result."""
     from conftest import run_jerie
 
     pair = synthetic_pair(**FALSE_FIXED_POINT)
     path = tmp_path / "false.csv"
     pair.write_csv(path, decimals=12)
+    for extra in ((), ("--max-parallax", "0.001"), ("--method", "mountain")):
+        done = run_jerie("pair", path, "--focal", pair.f, "--tolerance", "1e-10",
+                         "--max-iterations", "100", *extra)
+        assert done.returncode == 3, done.stderr
+        assert done.stdout == "" and len(done.stderr.splitlines()) == 1
+        assert done.stderr.startswith(f"jerie: {path}: the approximation settled on a false "
+                                      f"fixed point")
     done = run_jerie("pair", path, "--focal", pair.f, "--tolerance", "1e-10",
-                     "--max-iterations", "100", "--max-parallax", "0.001")
-    assert done.returncode == 3, done.stderr
-    assert "above --max-parallax 0.001 mm" in done.stderr
+                     "--max-iterations", "100", "--accept-blunders")
+    assert done.returncode == 0 and "Elements:" in done.stdout
+    assert done.stderr.startswith(f"jerie: warning: {path}: the approximation settled on a "
+                                  f"false fixed point")
 
 
 def test_the_false_fixed_point_is_not_a_solution():
@@ -193,3 +206,34 @@ def test_the_false_fixed_point_is_not_a_solution():
     general = orient_pair(pair.x, pair.y, pair.x_star, pair.y_star, pair.f, tolerance=1e-10,
                           max_iterations=100)
     assert bool(general.converged) and 1e-3 < np.abs(general.parallaxes).max() < 0.1
+
+
+@settings(max_examples=150, deadline=None)
+@given(noise_free_pairs(six_points=True), st.sampled_from(["general", "mountain", "flat"]))
+def test_without_a_limit_the_tests_refuse_what_is_not_recovered(case, method):
+    """No max_parallax, no sigma: a converged result that passes the tests of
+    :meth:`jerie.pair.PairResult.assess` (the false fixed point by the rigorous solution,
+    the geometry, the residuals) has the true elements; one refused as a false fixed point
+    has wrong elements, and the rigorous solution the true ones."""
+    f, elements, x, y, x_star, y_star = case
+    try:
+        result = orient_pair(x, y, x_star, y_star, f, method=method,
+                             roles=np.arange(6), tolerance=1e-10, max_iterations=100)
+    except GeometryError:
+        event("GeometryError")
+        return
+    if not bool(result.converged):
+        event("not converged")
+        return
+    assessment = result.assess(Settings())
+    if bool(assessment.failed):
+        event(f"{method}: refused ({assessment.reason()})")
+        if assessment.reason() == "false fixed point":       # and rightly: wrong elements
+            wrong = np.abs(result.elements.stack() - elements.stack()).max()
+            assert wrong > 1e-6
+            np.testing.assert_allclose(assessment.rigorous_elements.stack(),
+                                       elements.stack(), rtol=0, atol=1e-6)
+        return
+    np.testing.assert_allclose(np.asarray(result.elements.stack()),
+                               np.asarray(elements.stack()), rtol=0, atol=1e-7)
+    event(f"{method}: recovered")
