@@ -10,7 +10,14 @@ float64 ``written`` returns its argument at once and the functions are numpy's. 
 ``with DeskCalculator(...):`` (see :mod:`jerie.hand.desk`) the values are
 :class:`decimal.Decimal` (numpy object arrays), ``written`` rounds a value to the decimals
 carried on the form for its kind of quantity, and the functions are looked up in printed
-five-place tables. One implementation, two arithmetics.
+five-place tables. One implementation, several arithmetics.
+
+What an arithmetic is, is declared once, by the abstract class :class:`Arithmetic`: the
+operations a formula may call, and what the arithmetic owns itself (entering its context,
+its default tolerance, its numbers, how it writes a value on a form, whether it follows the
+steps). Every arithmetic of the project derives from it: :class:`Float64` here, and in
+:mod:`jerie.hand` the desk calculator, the computing forms' recorder, the counting desk, the
+probing arithmetic of the rounding bound and the spreadsheet formulas.
 
 The kinds of quantity (the desk calculator carries a number of decimals for each):
 
@@ -26,22 +33,135 @@ The kinds of quantity (the desk calculator carries a number of decimals for each
 The steps of the procedure are marked on the functions that carry them out, with the
 decorator :func:`step`: ``@step("reduction", count="(8) kappa")`` above ``reduce_kappa``.
 The computing forms (:mod:`jerie.hand.forms`) group the written quantities by these marks, and
-the operation counts (:mod:`jerie.hand.counts`) put each operation down to its step by them. A
-mark is a note in a registry; the function itself is returned unchanged, so float64 pays
-nothing for it.
+the operation counts (:mod:`jerie.hand.counts`) put each operation down to its step by them.
+The marks are followed on an explicit scope, a context variable holding the chain of marked
+calls (each with its call number), and only while an arithmetic that records
+(:attr:`Arithmetic.records`) is current; otherwise a marked function costs one look-up of
+that variable, and nothing is noted or kept.
 """
 
 from __future__ import annotations
 
+import abc
 import contextvars
+import functools
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
 
 KINDS = ("coordinate", "parallax", "angle", "ratio", "function", "factor", "quotient", "length")
 
+SHOWN_DECIMALS = {"coordinate": 3, "parallax": 3, "ratio": 6, "function": 5, "factor": 6,
+                  "quotient": 7, "length": 3, "angle": 6, "element": 6, "input": 3}
+"""Decimals with which a float arithmetic shows a value on a form, per kind (the desk
+calculator's decimals; angles and elements in radians); :meth:`Arithmetic.form_text` adds
+``extra`` decimals to see beyond them."""
 
-class Float64:
+
+class Arithmetic(abc.ABC):
+    """The declaration of an arithmetic: every operation a formula may call, and what the
+    arithmetic owns itself.
+
+    Owned by the arithmetic:
+
+    * ``name``: its name (messages, the forms);
+    * ``records``: whether the marks of :func:`step` are followed while it is current (the
+      recording arithmetics: the computing forms, the operation counts);
+    * ``with arithmetic:``: entering its context makes it current (:func:`activate`), with
+      whatever else it needs (the desk calculator's Decimal context);
+    * :attr:`default_tolerance`: the default stopping rule of the successive approximation
+      (mm), and :meth:`number`, a number (a tolerance) as this arithmetic's number;
+    * :meth:`form_digits`: the decimals it writes for a kind of quantity (None: not
+      rounded), and :meth:`form_text`: how it writes a value on a form.
+
+    The operations (abstract): :meth:`written`, :meth:`asarray`, :meth:`cos`, :meth:`sin`,
+    :meth:`tan`, :meth:`sec`, :meth:`arctan2`, :meth:`arcsin`, :meth:`sqrt`, :meth:`solve`.
+    The defaults of the owned members are those of a float arithmetic.
+    """
+
+    name: str = "arithmetic"
+    records: bool = False
+
+    # -- what the arithmetic owns -------------------------------------------------------
+    def __enter__(self):
+        self.__dict__.setdefault("_context_tokens", []).append(activate(self))
+        return self
+
+    def __exit__(self, *exc):
+        deactivate(self.__dict__["_context_tokens"].pop())
+        return False
+
+    @property
+    def default_tolerance(self):
+        """The default stopping rule (mm): no y-parallax changes by more than this between
+        two approximations (the ``jerie pair`` default, 1e-4 mm)."""
+        return 1e-4
+
+    def number(self, value):
+        """``value`` (a float, say a tolerance) as a number of this arithmetic."""
+        return float(value)
+
+    def form_digits(self, kind):
+        """The decimals this arithmetic writes for ``kind`` (None: not rounded)."""
+        return None
+
+    def form_text(self, value, kind, extra=3) -> str:
+        """``value`` as written on a form: rounded to the decimals of its ``kind``
+        (:data:`SHOWN_DECIMALS`) plus ``extra``."""
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            return str(value)
+        if not np.isfinite(number):
+            return ""
+        text = f"{number:.{SHOWN_DECIMALS.get(kind, 6) + extra}f}"
+        return text[1:] if text.startswith("-") and not text.strip("-0.") else text
+
+    # -- the operations a formula may call ----------------------------------------------
+    @abc.abstractmethod
+    def written(self, value, kind, name=None):
+        """A quantity as written on the form (``kind`` of :data:`KINDS`, ``name`` its column
+        header in the paper's notation)."""
+
+    @abc.abstractmethod
+    def asarray(self, value, name=None):
+        """Readings (input data) as numbers of this arithmetic; ``name`` their header."""
+
+    @abc.abstractmethod
+    def cos(self, angle):
+        """cos of an angle (radians)."""
+
+    @abc.abstractmethod
+    def sin(self, angle):
+        """sin of an angle (radians)."""
+
+    @abc.abstractmethod
+    def tan(self, angle):
+        """tan of an angle (radians)."""
+
+    @abc.abstractmethod
+    def sec(self, angle):
+        """sec = 1/cos of an angle (radians)."""
+
+    @abc.abstractmethod
+    def arctan2(self, y, x):
+        """The angle of (x, y), radians."""
+
+    @abc.abstractmethod
+    def arcsin(self, value):
+        """arcsin, radians."""
+
+    @abc.abstractmethod
+    def sqrt(self, value):
+        """Square root."""
+
+    @abc.abstractmethod
+    def solve(self, matrix, rhs):
+        """Linear equations, batched: matrix (..., n, n), rhs (..., n)."""
+
+
+class Float64(Arithmetic):
     """The float64 arithmetic: numpy functions, nothing rounded."""
 
     name = "float64"
@@ -54,36 +174,28 @@ class Float64:
 
     # Results as arrays even for a single model: numpy combines a 0-d array with an array
     # of points about twice as fast as it combines a numpy scalar with one.
-    @staticmethod
-    def cos(angle):
+    def cos(self, angle):
         return np.asarray(np.cos(angle))
 
-    @staticmethod
-    def sin(angle):
+    def sin(self, angle):
         return np.asarray(np.sin(angle))
 
-    @staticmethod
-    def tan(angle):
+    def tan(self, angle):
         return np.asarray(np.tan(angle))
 
-    @staticmethod
-    def sec(angle):
+    def sec(self, angle):
         return np.asarray(1.0 / np.cos(angle))
 
-    @staticmethod
-    def arctan2(y, x):
+    def arctan2(self, y, x):
         return np.asarray(np.arctan2(y, x))
 
-    @staticmethod
-    def arcsin(value):
+    def arcsin(self, value):
         return np.asarray(np.arcsin(value))
 
-    @staticmethod
-    def sqrt(value):
+    def sqrt(self, value):
         return np.asarray(np.sqrt(value))
 
-    @staticmethod
-    def solve(matrix, rhs):
+    def solve(self, matrix, rhs):
         """Solve linear equations (batched: matrix (..., n, n), rhs (..., n))."""
         return np.linalg.solve(matrix, np.asarray(rhs)[..., None])[..., 0]
 
@@ -92,17 +204,63 @@ FLOAT64 = Float64()
 _current = contextvars.ContextVar("jerie_arithmetic", default=FLOAT64)
 
 
+# --- the scope of the marked steps -------------------------------------------------------
+
+@dataclass(frozen=True)
+class StepMark:
+    """The mark of a function (see :func:`step`): its ``form``, its ``count`` step, its
+    ``scope``, and the ``function`` (qualified name, for messages)."""
+
+    form: str | None
+    count: str | None
+    scope: str | None
+    function: str
+
+
+class Scope:
+    """The marked calls a computation is in, outermost first: ``chain`` a tuple of
+    (StepMark, call number); the call numbers count the marked calls of one recording."""
+
+    __slots__ = ("chain", "_numbers")
+
+    def __init__(self, chain=(), numbers=None):
+        self.chain = chain
+        self._numbers = itertools.count() if numbers is None else numbers
+
+    def enter(self, mark):
+        """The scope inside a call of the function marked ``mark``."""
+        return Scope(self.chain + ((mark, next(self._numbers)),), self._numbers)
+
+
+_scope = contextvars.ContextVar("jerie_step_scope", default=None)
+
+
+def steps():
+    """The marked calls the current quantity is computed in, outermost first: a tuple of
+    (StepMark, call number); empty when no recording arithmetic is current."""
+    scope = _scope.get()
+    return () if scope is None else scope.chain
+
+
 def current():
-    """The arithmetic in force (float64 unless a desk calculator is active)."""
+    """The arithmetic in force (float64 unless another is active)."""
     return _current.get()
 
 
 def activate(arithmetic):
-    """Make ``arithmetic`` current; returns the token for :func:`deactivate`."""
-    return _current.set(arithmetic)
+    """Make ``arithmetic`` current; returns the token for :func:`deactivate`. A recording
+    arithmetic (:attr:`Arithmetic.records`) opens the scope of the marked steps."""
+    token = _current.set(arithmetic)
+    scope = None
+    if getattr(arithmetic, "records", False) and _scope.get() is None:
+        scope = _scope.set(Scope())
+    return token, scope
 
 
 def deactivate(token):
+    token, scope = token
+    if scope is not None:
+        _scope.reset(scope)
     _current.reset(token)
 
 
@@ -162,19 +320,7 @@ def solve(matrix, rhs):
 
 # --- the steps of the procedure ----------------------------------------------------------
 
-@dataclass(frozen=True)
-class Step:
-    """The mark of a function (see :func:`step`): its ``form``, its ``count`` step, its
-    ``scope``, and the ``function`` (qualified name, for messages)."""
-
-    form: str | None
-    count: str | None
-    scope: str | None
-    function: str
-
-
 SCOPES = ("relative orientation", "model", "approximate bx")
-_STEPS = {}
 
 
 def step(form=None, *, count=None, scope=None):
@@ -186,32 +332,34 @@ def step(form=None, *, count=None, scope=None):
     which :mod:`jerie.hand.counts` puts its operations (default ``form``); ``scope`` (one of
     :data:`SCOPES`): a call of the function is one relative orientation (the forms number
     its approximations), one model of a strip, or the approximate bx of section 12.
-    The innermost marked function that says a thing decides it. The function is returned
-    unchanged.
+    The innermost marked function that says a thing decides it.
+
+    The function is wrapped (:func:`functools.wraps`; its mark is ``.step_mark``): while a
+    recording arithmetic is current, a call enters the function's mark on the scope of the
+    steps (:func:`steps`) for its duration; otherwise the wrapper calls the function at once.
     """
     if scope is not None and scope not in SCOPES:
         raise ValueError(f"unknown scope {scope!r}: one of {', '.join(SCOPES)}")
 
     def mark(function):
-        _STEPS[function.__code__] = Step(form, count or form, scope, function.__qualname__)
-        return function
+        the_mark = StepMark(form, count or form, scope, function.__qualname__)
+
+        @functools.wraps(function)
+        def marked(*args, **kwargs):
+            outer = _scope.get()
+            if outer is None:
+                return function(*args, **kwargs)
+            token = _scope.set(outer.enter(the_mark))
+            try:
+                return function(*args, **kwargs)
+            finally:
+                _scope.reset(token)
+
+        marked.step_mark = the_mark
+        return marked
     return mark
 
 
-def step_of(function) -> Step:
-    """The mark of a function (KeyError if it has none)."""
-    return _STEPS[function.__code__]
-
-
-def enclosing_steps(frame):
-    """The marked functions a frame runs in, innermost first: a list of (Step, frame).
-
-    For the recording arithmetics only (the forms, the counts); float64 never calls it.
-    """
-    out = []
-    while frame is not None:
-        mark = _STEPS.get(frame.f_code)
-        if mark is not None:
-            out.append((mark, frame))
-        frame = frame.f_back
-    return out
+def step_of(function) -> StepMark:
+    """The mark of a marked function (AttributeError if it has none)."""
+    return function.step_mark

@@ -56,9 +56,12 @@ def test_every_entry_is_the_rounded_natural_value():
 
 def test_interpolation_between_two_printed_entries():
     # sin 30 deg 30' = 0.50754 and sin 30 deg 31' = 0.50779 (printed); half way: 0.507665,
-    # written to five places by the rule of the even digit: 0.50766
+    # written to five places by the desk rule, half up: 0.50767 (the rule of the even
+    # digit, if chosen, gives 0.50766)
     with DeskCalculator():
         assert arith.sin(deg(30, 30)) == Decimal("0.50754")
+        assert arith.sin(deg(30, 30, 30)) == Decimal("0.50767")
+    with DeskCalculator(rounding=decimal.ROUND_HALF_EVEN):
         assert arith.sin(deg(30, 30, 30)) == Decimal("0.50766")
         # a quarter of the way from tan 10 deg (0.17633) to tan 10 deg 01' (0.17663)
         assert arith.tan(deg(10, 0, 15)) == Decimal("0.17640")
@@ -105,7 +108,7 @@ def test_inverse_lookups(y, x):
 # --- rounding by kind, precision ------------------------------------------------------------
 
 @pytest.mark.parametrize("kind, value, written", [
-    ("coordinate", "12.34567", "12.346"), ("parallax", "-0.0125", "-0.012"),
+    ("coordinate", "12.34567", "12.346"), ("parallax", "-0.0125", "-0.013"),
     ("parallax", "0.0135", "0.014"), ("ratio", "0.04687549", "0.046875"),
     ("function", "0.999924356", "0.99992"), ("factor", "1.00012345", "1.000123"),
     ("quotient", "-0.040223503", "-0.0402235"), ("length", "961.5475", "961.548")])

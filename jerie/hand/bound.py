@@ -1,10 +1,14 @@
 """The effect of the desk calculator's rounding, derived from the same code, and the desk
 run set beside float64.
 
-:func:`rounding_bound` runs a computation twice more in a probing arithmetic whose numbers
-(:class:`Ensemble`) are known in many copies, each with one rounding of the desk calculator
-(a written quantity, a table look-up) applied at its bound: the first-order effect of
-every rounding on every result, from the code that computes them.
+:func:`rounding_bound` runs a computation once more in a probing arithmetic whose numbers
+(:class:`Effects`) carry, beside their float64 value, the first-order effect on them of
+every rounding of the desk calculator (a written quantity, a table look-up) that they
+depend on, each rounding at its bound: the first-order effect of every rounding on every
+result, from the code that computes them. A number keeps the effects of the roundings it
+depends on only (sparse), and a written quantity that depends on many (the elements, on
+every rounding of the six points) is kept once, as a quantity of its own that the numbers
+computed from it refer to: memory grows with the points, not with their square.
 :func:`compare_pair` and :func:`compare_strip` set the desk run beside float64 (converged)
 with that bound (:class:`Comparison`).
 """
@@ -15,254 +19,340 @@ from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
+import scipy.sparse
 
 from .. import arith
 from .desk import FUNCTIONS, DeskCalculator, gauss_elimination
-from .forms import ELEMENT_NAMES, default_tolerance
+from .forms import ELEMENT_NAMES, READINGS
 from ..parallax import ELEMENTS
-
-READINGS = ("x", "y", "x*", "y*")
 
 # ----------------------------------------------------------------------------------------
 # The effect of the rounding: a first-order bound, from the same code.
 # ----------------------------------------------------------------------------------------
 
+_NONE = np.zeros(0, dtype=np.int64)
+_NO_EFFECT = np.zeros(0)
 
-class Ensemble:
-    """A number known in 1 + N copies: copy 0 exact (float64), copy 1 + j with the j-th
-    rounding of the desk calculator applied at its bound (see :func:`rounding_bound`).
 
-    Arithmetic acts on all copies at once; comparisons, ``float`` and ``bool`` look at
-    copy 0, so that every copy follows the float64 run's path through the code.
+def _merge(ia, da, ib, db):
+    """The sum of two sparse vectors (sorted indices, values)."""
+    if ia is ib:
+        return ia, da + db
+    if not len(ib):
+        return ia, da
+    if not len(ia):
+        return ib, db
+    if len(ia) == len(ib) and np.array_equal(ia, ib):
+        return ia, da + db
+    index = np.union1d(ia, ib)
+    out = np.zeros(len(index))
+    out[np.searchsorted(index, ia)] += da
+    out[np.searchsorted(index, ib)] += db
+    return index, out
+
+
+class Effects:
+    """A number of the probing arithmetic: its float64 value ``v`` and the first-order
+    effects ``d`` on it of the roundings ``i`` (sorted indices; an index below zero is a
+    written quantity kept as its own, see :class:`_Probe`).
+
+    Arithmetic carries the effects along (the derivative of each operation); comparisons,
+    ``float`` and ``bool`` look at the value, so that the probing run follows the float64
+    run's path through the code.
     """
 
-    __slots__ = ("v",)
+    __slots__ = ("v", "i", "d")
 
-    def __init__(self, v):
-        self.v = v
+    def __init__(self, v, i=_NONE, d=_NO_EFFECT):
+        self.v = float(v)
+        self.i = i
+        self.d = d
 
     @staticmethod
     def _of(other):
-        if isinstance(other, Ensemble):
-            return other.v
+        if isinstance(other, Effects):
+            return other
         if isinstance(other, (int, float, np.integer, np.floating)) and not isinstance(
                 other, (bool, np.bool_)):
             return float(other)
         return None
 
-    def _binary(self, other, op, reflected=False):
+    def _linear(self, other, value, da, db):
+        """value, with the effects da * self's + db * other's."""
+        if isinstance(other, Effects):
+            i, d = _merge(self.i, da * self.d, other.i, db * other.d)
+            return Effects(value, i, d)
+        return Effects(value, self.i, da * self.d)
+
+    def __add__(self, other):
         o = self._of(other)
         if o is None:
             return NotImplemented
-        return Ensemble(op(o, self.v) if reflected else op(self.v, o))
+        return self._linear(o, self.v + (o.v if isinstance(o, Effects) else o), 1.0, 1.0)
 
-    def __add__(self, other):
-        return self._binary(other, np.add)
-
-    def __radd__(self, other):
-        return self._binary(other, np.add, True)
+    __radd__ = __add__
 
     def __sub__(self, other):
-        return self._binary(other, np.subtract)
+        o = self._of(other)
+        if o is None:
+            return NotImplemented
+        return self._linear(o, self.v - (o.v if isinstance(o, Effects) else o), 1.0, -1.0)
 
     def __rsub__(self, other):
-        return self._binary(other, np.subtract, True)
+        o = self._of(other)
+        if o is None:
+            return NotImplemented
+        return Effects(o - self.v, self.i, -self.d)
 
     def __mul__(self, other):
-        return self._binary(other, np.multiply)
+        o = self._of(other)
+        if o is None:
+            return NotImplemented
+        if isinstance(o, Effects):
+            return self._linear(o, self.v * o.v, o.v, self.v)
+        return Effects(self.v * o, self.i, o * self.d)
 
-    def __rmul__(self, other):
-        return self._binary(other, np.multiply, True)
+    __rmul__ = __mul__
 
     def __truediv__(self, other):
-        return self._binary(other, np.divide)
+        o = self._of(other)
+        if o is None:
+            return NotImplemented
+        if isinstance(o, Effects):
+            q = self.v / o.v
+            return self._linear(o, q, 1.0 / o.v, -q / o.v)
+        return Effects(self.v / o, self.i, self.d / o)
 
     def __rtruediv__(self, other):
-        return self._binary(other, np.divide, True)
+        o = self._of(other)
+        if o is None:
+            return NotImplemented
+        q = o / self.v
+        return Effects(q, self.i, -q / self.v * self.d)
 
     def __pow__(self, other):
-        return self._binary(other, np.power)
+        o = self._of(other)
+        if o is None:
+            return NotImplemented
+        if isinstance(o, Effects):
+            value = self.v ** o.v
+            log = np.log(self.v) if self.v > 0 else 0.0
+            return self._linear(o, value, o.v * self.v ** (o.v - 1), value * log)
+        return Effects(self.v ** o, self.i, o * self.v ** (o - 1) * self.d)
 
     def __neg__(self):
-        return Ensemble(-self.v)
+        return Effects(-self.v, self.i, -self.d)
 
     def __pos__(self):
         return self
 
     def __abs__(self):
-        return Ensemble(np.abs(self.v))
+        return -self if self.v < 0 else self
 
-    def _compare(self, other, op):
+    def _value(self, other):
         o = self._of(other)
         if o is None:
             return NotImplemented
-        return bool(op(self.v[0], o[0] if isinstance(o, np.ndarray) else o))
+        return o.v if isinstance(o, Effects) else o
 
     def __lt__(self, other):
-        return self._compare(other, np.less)
+        return self.v < self._value(other)
 
     def __le__(self, other):
-        return self._compare(other, np.less_equal)
+        return self.v <= self._value(other)
 
     def __gt__(self, other):
-        return self._compare(other, np.greater)
+        return self.v > self._value(other)
 
     def __ge__(self, other):
-        return self._compare(other, np.greater_equal)
+        return self.v >= self._value(other)
 
     def __eq__(self, other):
-        return self._compare(other, np.equal)
+        return self.v == self._value(other)
 
     def __ne__(self, other):
-        return self._compare(other, np.not_equal)
+        return self.v != self._value(other)
 
     __hash__ = None
 
     def __float__(self):
-        return float(self.v[0])
+        return self.v
 
     def __int__(self):
-        return int(self.v[0])
+        return int(self.v)
 
     def __bool__(self):
-        return bool(self.v[0])
+        return bool(self.v)
 
     def __format__(self, spec):
-        return format(float(self), spec)
+        return format(self.v, spec)
 
     def __repr__(self):
-        return f"Ensemble({float(self)!r}, copies={self.v.size})"
+        return f"Effects({self.v!r}, roundings={len(self.i)})"
 
 
-def _copies(value, size):
-    """An array of copies (value.shape + (size,)) of Ensembles/numbers (None -> NaN)."""
-    value = np.asarray(value, dtype=object)
-    out = np.empty(value.shape + (size,))
-    for index in np.ndindex(value.shape):
-        item = value[index]
-        out[index] = np.nan if item is None else (item.v if isinstance(item, Ensemble)
-                                                  else float(item))
-    return out
+def _function(x, value, slope):
+    """f(x) as an Effects: ``value`` and the effects of x times ``slope``."""
+    return Effects(value, x.i, slope * x.d)
+
+
+KEPT = 64
+"""A written quantity depending on more roundings than this is kept as a quantity of its
+own (:class:`_Probe`)."""
 
 
 class _Probe(arith.Float64):
-    """The probing arithmetic: values are :class:`Ensemble` objects of ``size`` copies.
+    """The probing arithmetic: values are :class:`Effects`; every written quantity, table
+    look-up, inverse look-up and square root adds a rounding of the desk calculator
+    ``desk``, at its bound (:func:`rounding_bound`).
 
-    With ``plan`` None (the recording pass, ``size`` 1) every written quantity and table
-    look-up is logged with its value and argument; with a ``plan`` (offset, bounds) per call
-    the j-th quantity of the run is displaced by its bound in copy 1 + j.
+    A written quantity that depends on more than :data:`KEPT` roundings is kept: its
+    effects are stored once (``kept``, in the order written) and the value written
+    depends on it through one index (below zero), so that the numbers computed from the
+    elements do not each hold the effects of every rounding of the six points.
     """
 
     name = "probe"
 
-    def __init__(self, size=1, plan=None):
-        self.size = size
-        self.plan = plan
-        self.calls = []
+    def __init__(self, desk):
+        self.desk = desk
         self.count = 0
+        self.kept = []
+        self.relative = desk.relative_precision * 2      # a written quantity: a few operations
 
-    def _ensemble(self, value):
-        if isinstance(value, Ensemble):
+    @staticmethod
+    def _effects(value):
+        if isinstance(value, Effects) or value is None:
             return value
-        if value is None:
-            return None
-        return Ensemble(np.full(self.size, float(value)))
+        return Effects(float(value))
 
     def _each(self, fn, *values):
         arrays = np.broadcast_arrays(*(np.asarray(v, dtype=object) for v in values))
         out = np.empty(arrays[0].shape, dtype=object)
         for index in np.ndindex(out.shape):
-            out[index] = fn(*(self._ensemble(a[index]) for a in arrays))
+            out[index] = fn(*(self._effects(a[index]) for a in arrays))
         return out
 
-    def _probe(self, what, value, argument=None):
-        value = self._each(lambda e: e, value)
-        if self.plan is None:
-            argument = value if argument is None else np.broadcast_to(
-                np.asarray(argument, dtype=object), value.shape)
-            self.calls.append((what, _copies(value, 1)[..., 0], _copies(argument, 1)[..., 0]))
-            return value
-        offset, delta = self.plan[self.count]
+    def _rounded(self, e, bound, keep=False):
+        """``e`` with one more rounding, of the given bound."""
+        if e is None:
+            return None
+        j = self.count
         self.count += 1
-        if delta.size != value.size:
-            raise RuntimeError("the probing run took another path than the recording run")
-        out = np.empty(value.shape, dtype=object)
-        for k, index in enumerate(np.ndindex(value.shape)):
-            item = value[index]
-            if item is None:
-                out[index] = None
-                continue
-            v = item.v.copy()
-            v[1 + offset + k] += delta[k]
-            out[index] = Ensemble(v)
-        return out
+        i, d = e.i, e.d
+        if keep and len(i) > KEPT:
+            self.kept.append((i, d))
+            i, d = np.array([-len(self.kept)], dtype=np.int64), np.ones(1)
+        return Effects(e.v, np.append(i, j), np.append(d, bound))
+
+    def _written_bound(self, kind, v):
+        desk = self.desk
+        if kind == "function" and desk.places["function"] >= desk.table_places:
+            half = 0.0       # a table value is written as it is read (its bound: the look-up)
+        else:
+            half = desk.half_unit(kind)
+        if kind != "angle" and v != 0:     # numbers longer than the machine's digits: coarser
+            half = max(half, 0.5 * 10.0 ** (np.floor(np.log10(abs(v))) + 1 - desk.digits))
+        return half + self.relative * abs(v)
 
     def asarray(self, value, name=None):
         return self._each(lambda e: e, value)
 
     def written(self, value, kind, name=None):
-        return self._probe(("written", kind), value)
+        if kind not in self.desk.places:
+            raise ValueError(f"unknown kind of quantity {kind!r}")
+        return self._each(lambda e: self._rounded(e, self._written_bound(kind, e.v), True)
+                          if e is not None else None, value)
 
-    def _function(self, name, fn, angle):
-        value = self._each(lambda e: Ensemble(fn(e.v)), angle)
-        return self._probe((name,), value, angle)
+    def _lookup(self, name, fn, slope, angle):
+        def one(e):
+            return self._rounded(_function(e, fn(e.v), slope(e.v)),
+                                 self.desk.lookup_bound(name, e.v)
+                                 + self.relative * abs(fn(e.v)))
+        return self._each(one, angle)
 
     def cos(self, angle):
-        return self._function("cos", np.cos, angle)
+        return self._lookup("cos", np.cos, lambda a: -np.sin(a), angle)
 
     def sin(self, angle):
-        return self._function("sin", np.sin, angle)
+        return self._lookup("sin", np.sin, np.cos, angle)
 
     def tan(self, angle):
-        return self._function("tan", np.tan, angle)
+        return self._lookup("tan", np.tan, lambda a: 1 / np.cos(a) ** 2, angle)
 
     def sec(self, angle):
-        return self._function("sec", lambda v: 1.0 / np.cos(v), angle)
+        return self._lookup("sec", lambda a: 1 / np.cos(a), lambda a: np.tan(a) / np.cos(a),
+                            angle)
 
     def arctan2(self, y, x):
-        value = self._each(lambda a, b: Ensemble(np.arctan2(a.v, b.v)), y, x)
-        return self._probe(("arctan2",), value)
+        def one(b, a):
+            r2 = a.v ** 2 + b.v ** 2
+            i, d = _merge(b.i, a.v / r2 * b.d, a.i, -b.v / r2 * a.d)
+            value = float(np.arctan2(b.v, a.v))
+            return self._rounded(Effects(value, i, d), self.desk.inverse_bound("tan", value))
+        return self._each(one, y, x)
 
     def arcsin(self, value):
-        return self._probe(("arcsin",), self._each(lambda e: Ensemble(np.arcsin(e.v)), value))
+        def one(e):
+            angle = float(np.arcsin(e.v))
+            return self._rounded(_function(e, angle, 1 / np.sqrt(1 - e.v ** 2)),
+                                 self.desk.inverse_bound("sin", angle))
+        return self._each(one, value)
 
     def sqrt(self, value):
-        return self._probe(("sqrt",), self._each(lambda e: Ensemble(np.sqrt(e.v)), value))
+        def one(e):
+            root = float(np.sqrt(e.v))
+            return self._rounded(_function(e, root, 0.5 / root if root else 0.0),
+                                 self.relative * root)
+        return self._each(one, value)
 
     def solve(self, matrix, rhs):
         """Gauss's elimination as on the desk calculator's form (its reduced equations are
         written quantities, probed like the others)."""
         return gauss_elimination(self._each(lambda e: e, matrix), self._each(lambda e: e, rhs))
 
+    # -- from effects to bounds ----------------------------------------------------------
+    def _expanded_kept(self):
+        """The effects of every kept quantity on the roundings alone (CSR, a row each)."""
+        rows = []
+        for i, d in self.kept:                  # in the order written: a kept quantity
+            direct = i >= 0                     # refers to earlier ones only
+            index, effect = i[direct], d[direct]
+            for k, c in zip(-i[~direct] - 1, d[~direct]):
+                index, effect = _merge(index, effect, rows[k][0], c * rows[k][1])
+            rows.append((index, effect))
+        return rows
 
-def _error_bounds(desk: DeskCalculator, calls):
-    """The error bound of every probe quantity, from its recorded float value."""
-    bounds = []
-    relative = desk.relative_precision * 2        # a written quantity is a few operations
-    for what, value, argument in calls:
-        value = np.nan_to_num(np.asarray(value, dtype=float))
-        argument = np.nan_to_num(np.asarray(argument, dtype=float))
-        if what[0] == "written":
-            kind = what[1]
-            if kind == "function" and desk.places["function"] >= desk.table_places:
-                half = 0.0      # a table value is written as it is read (its bound: look-up)
-            else:
-                half = desk.half_unit(kind)
-            if kind != "angle":     # numbers longer than the machine's digits: coarser
-                magnitude = np.abs(value)
-                exponent = np.floor(np.log10(np.where(magnitude > 0, magnitude, 1.0)))
-                half = np.maximum(half, 0.5 * 10.0 ** (exponent + 1 - desk.digits))
-            bound = half + relative * np.abs(value)
-        elif what[0] in FUNCTIONS:
-            look = np.vectorize(lambda a: desk.lookup_bound(what[0], a), otypes=[float])
-            bound = look(argument) + relative * np.abs(value)
-        elif what[0] in ("arctan2", "arcsin"):
-            fn = "tan" if what[0] == "arctan2" else "sin"
-            bound = np.vectorize(lambda a: desk.inverse_bound(fn, a), otypes=[float])(value)
-        else:                                      # sqrt
-            bound = relative * np.abs(value)
-        bounds.append(np.broadcast_to(bound, value.shape).reshape(-1).astype(float))
-    return bounds
+    def bounds(self, values, chunk=2048):
+        """(values, worst, rms) of an array of Effects: worst = sum |d_j|,
+        rms = sqrt(sum d_j**2 / 3), over every rounding j."""
+        values = np.asarray(values, dtype=object)
+        flat = values.reshape(-1)
+        exact = np.array([np.nan if e is None else float(e) for e in flat])
+        worst, rms = np.zeros(len(flat)), np.zeros(len(flat))
+        if not hasattr(self, "_kept_matrix"):
+            rows = self._expanded_kept()
+            self._kept_matrix = _csr(rows, self.count)
+        kept = self._kept_matrix
+        for start in range(0, len(flat), chunk):
+            part = [e if isinstance(e, Effects) else Effects(0.0) for e in flat[start:start + chunk]]
+            direct = _csr([(e.i[e.i >= 0], e.d[e.i >= 0]) for e in part], self.count)
+            via = _csr([(-e.i[e.i < 0] - 1, e.d[e.i < 0]) for e in part], max(len(self.kept), 1))
+            total = (direct + via @ kept) if len(self.kept) else direct
+            worst[start:start + len(part)] = np.asarray(abs(total).sum(axis=1)).ravel()
+            rms[start:start + len(part)] = np.sqrt(
+                np.asarray(total.multiply(total).sum(axis=1)).ravel() / 3)
+        shape = values.shape
+        return exact.reshape(shape), worst.reshape(shape), rms.reshape(shape)
+
+
+def _csr(rows, columns):
+    """A CSR matrix of sparse rows (indices, values)."""
+    lengths = [len(i) for i, _ in rows]
+    indptr = np.concatenate([[0], np.cumsum(lengths)]).astype(np.int64)
+    indices = (np.concatenate([i for i, _ in rows]) if rows else _NONE).astype(np.int64)
+    data = np.concatenate([d for _, d in rows]) if rows else _NO_EFFECT
+    return scipy.sparse.csr_matrix((data, indices, indptr), shape=(len(rows), max(columns, 1)))
 
 
 @dataclass
@@ -272,7 +362,7 @@ class RoundingBound:
     ``worst`` the worst case (every rounding at its bound, with the sign that adds up),
     ``rms`` the standard deviation if each rounding is uniform within its bound (as
     independent roundings are), ``truncation`` the difference of the float64 run along the
-    same path (copy 0) from the converged float64 result, ``exact`` that float64 run, and
+    same path from the converged float64 result, ``exact`` that float64 run, and
     ``quantities`` the number of written quantities and table look-ups. Dicts
     {name: float array}.
     """
@@ -293,10 +383,9 @@ def rounding_bound(compute, desk: DeskCalculator, reference=None) -> RoundingBou
 
     ``compute()`` runs the computation in the current arithmetic, taking its readings
     through :func:`jerie.arith.asarray` as the desk run does, and returns a dict
-    {name: array} of results. It is run twice in float64 (the probing arithmetic, values
-    :class:`Ensemble`): once to list every written quantity and every table look-up, once
-    with 1 + N copies of every number, copy 1 + j with quantity j displaced by its error
-    bound e_j:
+    {name: array} of results. It is run once in the probing arithmetic (float64 values
+    with their first-order effects, :class:`Effects`), in which every rounding j adds its
+    error bound e_j as an effect of its own:
 
     * a written quantity: half a unit of its last decimal (plus the machine's relative
       rounding of the operations that formed it, 2 x 5e-10 of its value);
@@ -304,44 +393,23 @@ def rounding_bound(compute, desk: DeskCalculator, reference=None) -> RoundingBou
       writing the interpolated value) plus the interpolation truncation h**2/8 max|f''|;
     * an angle by inverse interpolation: the table's half unit over the slope.
 
-    Copy 1 + j less copy 0 is the first-order effect d_j of that rounding on each result;
-    ``worst = sum_j |d_j|``, ``rms = sqrt(sum_j d_j**2 / 3)`` (uniform roundings).
-    ``reference`` (a dict of converged float64 results) gives the truncation term
-    |copy 0 - reference|: copy 0 follows the float64 path with the run's own stopping
-    rule. The bound of |desk - reference| is ``worst + truncation``.
+    The effect d_j of that rounding on each result is carried to it by the derivatives of
+    the operations; ``worst = sum_j |d_j|``, ``rms = sqrt(sum_j d_j**2 / 3)`` (uniform
+    roundings). ``reference`` (a dict of converged float64 results) gives the truncation
+    term |float64 run - reference|: the probing run follows the float64 path with the run's
+    own stopping rule. The bound of |desk - reference| is ``worst + truncation``.
     """
-    recorder = _Probe()
-    token = arith.activate(recorder)
-    try:
-        compute()
-    finally:
-        arith.deactivate(token)
-    bounds = _error_bounds(desk, recorder.calls)
-    n = int(sum(b.size for b in bounds))
-    plan, offset = [], 0
-    for b in bounds:
-        plan.append((offset, b))
-        offset += b.size
-    prober = _Probe(n + 1, plan)
-    token = arith.activate(prober)
-    try:
+    probe = _Probe(desk)
+    with probe:
         out = compute()
-    finally:
-        arith.deactivate(token)
-    if prober.count != len(plan):
-        raise RuntimeError("the probing run took another path than the recording run")
     worst, rms, truncation, exact = {}, {}, {}, {}
     for name, value in out.items():
-        copies = _copies(value, n + 1)
-        d = copies[..., 1:] - copies[..., :1]
-        exact[name] = copies[..., 0]
-        worst[name] = np.abs(d).sum(axis=-1)
-        rms[name] = np.sqrt((d**2).sum(axis=-1) / 3)
+        exact[name], worst[name], rms[name] = probe.bounds(value)
         if reference is not None and name in reference:
             truncation[name] = np.abs(exact[name] - np.asarray(reference[name], dtype=float))
         else:
             truncation[name] = np.zeros_like(worst[name])
-    return RoundingBound(worst, rms, truncation, exact, n)
+    return RoundingBound(worst, rms, truncation, exact, probe.count)
 
 
 # ----------------------------------------------------------------------------------------
@@ -420,7 +488,7 @@ def compare_strip(observations, f, control, desk=None, method="mountain", tolera
     from ..strip import form_strip
 
     desk = DeskCalculator() if desk is None else desk
-    tolerance = default_tolerance(desk) if tolerance is None else tolerance
+    tolerance = desk.default_tolerance if tolerance is None else tolerance
     observations = observations.copy()
     control = control.copy()
     for frame, columns in ((observations, ("x", "y")), (control, ("X", "Y", "Z"))):
@@ -458,7 +526,7 @@ def compare_pair(x, y, x_star, y_star, f, roles, desk=None, method="mountain",
     from ..pair import orient_pair
 
     desk = DeskCalculator() if desk is None else desk
-    tolerance = default_tolerance(desk) if tolerance is None else tolerance
+    tolerance = desk.default_tolerance if tolerance is None else tolerance
     xs = [as_read(desk, a) for a in (x, y, x_star, y_star)]
     f = float(as_read(desk, f))
     roles = np.asarray(roles, dtype=int)

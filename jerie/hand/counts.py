@@ -42,7 +42,6 @@ Times per operation (:class:`DeskTimes`), in seconds, with their sources:
 from __future__ import annotations
 
 import contextvars
-import sys
 from dataclasses import dataclass, field
 from decimal import Decimal
 
@@ -69,24 +68,24 @@ class Tally:
 
     def __init__(self):
         self.counts = {}
-        self.parallaxes = {}       # relative orientation (frame id) -> parallaxes written
-        self._frames = []
+        self.parallaxes = {}       # relative orientation (call number) -> parallaxes written
 
     @staticmethod
     def _site():
-        """(step, relative orientation frame, innermost mark) of the operation noted."""
-        marks = arith.enclosing_steps(sys._getframe(2))
-        step = next((mark.count for mark, _ in marks if mark.count), OTHER)
-        pair = next((frame for mark, frame in marks if mark.scope == "relative orientation"),
-                    None)
-        return step, pair, marks[0][0] if marks else None
+        """(step, relative orientation call, innermost mark) of the operation noted, from
+        the scope of the marked steps (:func:`jerie.arith.steps`)."""
+        chain = arith.steps()
+        step = next((mark.count for mark, _ in reversed(chain) if mark.count), OTHER)
+        pair = next((number for mark, number in reversed(chain)
+                     if mark.scope == "relative orientation"), None)
+        return step, pair, chain[-1][0] if chain else None
 
     def add(self, operation, n=1):
         step, pair, _ = self._site()
         self._add(step, pair, operation, n)
 
     def _add(self, step, pair, operation, n):
-        iteration = None if pair is None else self.parallaxes.get(id(pair), 0)
+        iteration = None if pair is None else self.parallaxes.get(pair, 0)
         key = (iteration, step, operation)
         self.counts[key] = self.counts.get(key, 0) + n
 
@@ -96,9 +95,7 @@ class Tally:
         step, pair, mark = self._site()
         self._add(step, pair, "written", n)
         if mark is _PARALLAXES and pair is not None:
-            if id(pair) not in self.parallaxes:
-                self._frames.append(pair)          # keep it alive: ids stay unique
-            self.parallaxes[id(pair)] = self.parallaxes.get(id(pair), 0) + 1
+            self.parallaxes[pair] = self.parallaxes.get(pair, 0) + 1
 
     def frame(self) -> pd.DataFrame:
         """A row per (approximation, step), a column per operation."""
@@ -203,6 +200,7 @@ class CountingDesk(DeskCalculator):
     tally: Tally = field(default_factory=Tally)
 
     name = "counting desk"
+    records = True
 
     def make(self, value):
         return Counted(value)
@@ -369,9 +367,7 @@ def model_counts(x, y, x_star, y_star, f, roles, method="mountain", desk=None,
         xs = [arith.asarray(np.asarray(a, dtype=float)[roles], name)
               for a, name in zip((x, y, x_star, y_star), ("x", "y", "x*", "y*"))]
         F = arith.asarray(float(f), "f")
-        from .forms import default_tolerance
-
-        tol = desk.to_decimal(default_tolerance(desk) if tolerance is None else tolerance)
+        tol = desk.number(desk.default_tolerance if tolerance is None else tolerance)
         return orient_pair(*xs, F, method=method, roles=np.arange(6), tolerance=tol,
                            max_iterations=max_iterations), F
 
@@ -426,7 +422,6 @@ def section7_relief(reliefs=(0.0, 0.1, 0.2, 0.3), seed=1955, times: DeskTimes | 
     readings to 0.001 mm) of relief 0-30 % of the flying height; per relief and method the
     approximations the desk calculator needed (and float64 with the same stopping rule) and
     the hours of the model."""
-    from .forms import default_tolerance
     from ..pair import orient_pair
     from ..synthetic import synthetic_pair
 
@@ -438,7 +433,7 @@ def section7_relief(reliefs=(0.0, 0.1, 0.2, 0.3), seed=1955, times: DeskTimes | 
         row = {"relief": relief}
         for method in ("flat", "mountain"):
             counts = model_counts(*data, pair.f, pair.roles, method=method)
-            tolerance = float(default_tolerance(DeskCalculator()))
+            tolerance = float(DeskCalculator().default_tolerance)
             exact = orient_pair(*data, pair.f, method=method, roles=pair.roles,
                                 tolerance=tolerance)
             tag = "(15)" if method == "flat" else "(18)"

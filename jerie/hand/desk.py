@@ -27,12 +27,12 @@ Where the defaults come from
     A product or quotient that enters a further operation must be set on those 10 levers,
     so 10 significant digits are carried.
 coordinates and parallaxes, 3 decimals (0.001 mm)
-    The reading unit of the stereocomparator (issue 5: "picture coordinates to 0.001 mm, as
-    read on the stereocomparator").
+    The reading unit of the stereocomparator (picture coordinates to 0.001 mm, as read on
+    the stereocomparator: the project's design).
 functions, 5 decimals
-    The five-place tables (issue 5). A five-place table read by linear interpolation is
-    good to one unit of the fifth place (half a unit from the table, half from writing the
-    interpolated value).
+    The five-place tables of the natural functions (the project's design). A five-place
+    table read by linear interpolation is good to one unit of the fifth place (half a unit
+    from the table, half from writing the interpolated value).
 angles: 1" (sexagesimal), 1cc (centesimal), 1e-6 rad (radian)
     Stated assumption. For the small angles of aerial photographs the sine changes by
     0.00029 per minute, so the fifth place of a five-place table resolves about 2"; C. W.
@@ -50,8 +50,15 @@ ratios 6, factors 6, quotients 7 decimals
 lengths, 3 decimals (metres)
     Model and strip coordinates to 1 mm: at a photo scale near 1:10 000 the reading unit
     0.001 mm is 1 cm on the ground.
-rounding half to even
-    Stated assumption (the "computer's rule"); ``rounding`` takes any Decimal rounding mode.
+rounding half up (of the magnitude)
+    The desk rule of the computing manuals: a first dropped digit of 5 or more raises the
+    last digit kept, on the magnitude of the number (so -0.0025 is written -0.003); in
+    Decimal terms ``ROUND_HALF_UP``. It is also the rule of the spreadsheets' ``ROUND``
+    (half away from zero), so the desk spreadsheet (:mod:`jerie.hand.sheet`) recomputes the
+    desk calculator's figures digit for digit. The rule of rounding a 5 to the even digit
+    (the "computer's rule" of some tables) was taught as well; ``rounding`` takes any
+    Decimal rounding mode. The printed tables round the natural values half to even, which
+    never matters: a natural value of sin, cos, tan or sec is never a tie at five places.
 
 The effect of all this rounding on the results is derived, to first order and from the
 same code, by :func:`jerie.hand.bound.rounding_bound`.
@@ -198,7 +205,7 @@ def _second_derivative_bound(function, lo, hi):
 
 
 @dataclass
-class DeskCalculator:
+class DeskCalculator(arith.Arithmetic):
     """The desk-calculator arithmetic (see the module docstring), a context manager.
 
     ``with DeskCalculator(angle_unit="centesimal") as desk:`` makes it the current
@@ -228,7 +235,7 @@ class DeskCalculator:
     angle_decimals: int | None = None
     table_places: int = TABLE_PLACES
     table_interval: object = None
-    rounding: str = decimal.ROUND_HALF_EVEN
+    rounding: str = decimal.ROUND_HALF_UP
     strict: bool = False
 
     name = "desk"
@@ -269,6 +276,38 @@ class DeskCalculator:
         arith.deactivate(token)
         local.__exit__(*exc)
         return False
+
+    # -- what the arithmetic owns (see jerie.arith.Arithmetic) ---------------------------
+    @property
+    def default_tolerance(self):
+        """The stopping rule: two units of the written parallax (0.002 mm).
+
+        Each written parallax carries half a unit of its own rounding and about a unit from
+        the five-place tables, so two successive parallaxes of a converged desk computation
+        can differ by two units, and the approximation otherwise runs on in a cycle between
+        such values (seen on the synthetic pairs).
+        """
+        return 2 * self.quantum("parallax")
+
+    def number(self, value):
+        """A number set on the machine: a Decimal (floats by their shortest repr)."""
+        return self.to_decimal(value)
+
+    def form_digits(self, kind):
+        """The decimals written for ``kind`` (angles: in the written unit,
+        :data:`WRITTEN_UNIT`)."""
+        return self.places[kind]
+
+    def form_text(self, value, kind, extra=3) -> str:
+        """A value exactly as written (angles in the written unit, :meth:`format_angle`);
+        ``extra`` is for the float arithmetics (nothing beyond the written digits)."""
+        if not isinstance(value, Decimal):
+            return super().form_text(value, kind, extra)
+        if value.is_zero():
+            value = value.copy_abs()
+        if kind == "angle":
+            return self.format_angle(value)
+        return f"{value:f}"
 
     # -- values --------------------------------------------------------------------------
     def make(self, value: Decimal) -> Decimal:

@@ -38,16 +38,13 @@ beside float64 with the derived bound of their difference in :mod:`jerie.hand.bo
 
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass, field
-from decimal import Decimal
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 from .. import arith
-from .desk import DeskCalculator
 from ..pair import remaining_parallaxes
 from ..parallax import ELEMENTS
 
@@ -67,7 +64,7 @@ class Entry:
     """One quantity written on a form: its ``kind`` (of :mod:`jerie.arith`, or ``"input"``
     for readings), ``label`` (its name, the column header), ``value`` (as the arithmetic
     made it), ``group`` (the form it belongs to: ``"inputs"`` for readings, otherwise the
-    innermost mark of :func:`jerie.arith.step` that names a form) and ``chain``: (Step,
+    innermost mark of :func:`jerie.arith.step` that names a form) and ``chain``: (StepMark,
     call number) of every marked function it was written in, outermost first."""
 
     kind: str
@@ -94,36 +91,55 @@ class Entry:
         return None
 
 
-class Recorder:
+class Recorder(arith.Arithmetic):
     """An arithmetic that notes every written quantity and every reading, and otherwise is
-    ``base`` (float64, a desk calculator, or the spreadsheet formulas)."""
+    ``base`` (float64, a desk calculator, or the spreadsheet formulas).
 
-    def __init__(self, base):
-        self.base = base
+    ``with Recorder(base) as recorder:`` enters the context of ``base`` and makes the
+    recorder current; it records (:attr:`jerie.arith.Arithmetic.records`), so the marked
+    steps are followed on the scope of :func:`jerie.arith.steps` meanwhile, and every entry
+    takes its chain from there.
+    """
+
+    records = True
+
+    def __init__(self, base=None):
+        self.base = arith.FLOAT64 if base is None else base
         self.entries: list[Entry] = []
-        self._calls = {}
-        self._alive = []
 
     @property
     def name(self):
-        return getattr(self.base, "name", "recorder")
+        return self.base.name
 
-    def __getattr__(self, name):
-        return getattr(self.base, name)
+    # -- the context and what the base owns ----------------------------------------------
+    def __enter__(self):
+        self.base.__enter__()
+        return super().__enter__()
 
+    def __exit__(self, *exc):
+        super().__exit__(*exc)
+        self.base.__exit__(*exc)
+        return False
+
+    @property
+    def default_tolerance(self):
+        return self.base.default_tolerance
+
+    def number(self, value):
+        return self.base.number(value)
+
+    def form_digits(self, kind):
+        return self.base.form_digits(kind)
+
+    def form_text(self, value, kind, extra=3) -> str:
+        return self.base.form_text(value, kind, extra)
+
+    # -- recording -------------------------------------------------------------------------
     def _record(self, kind, label, value):
-        marks = arith.enclosing_steps(sys._getframe(1))
-        chain = []
-        for mark, frame in reversed(marks):
-            number = self._calls.get(id(frame))
-            if number is None:
-                number = self._calls[id(frame)] = len(self._calls)
-                self._alive.append(frame)          # kept alive: the numbers stay unique
-            chain.append((mark, number))
+        chain = arith.steps()
         group = "inputs" if kind == "input" else next(
-            (mark.form for mark, _ in marks if mark.form), "other")
-        self.entries.append(Entry(kind, "?" if label is None else label, value, group,
-                                  tuple(chain)))
+            (mark.form for mark, _ in reversed(chain) if mark.form), "other")
+        self.entries.append(Entry(kind, "?" if label is None else label, value, group, chain))
 
     def written(self, value, kind, name=None):
         out = self.base.written(value, kind, name)
@@ -135,31 +151,30 @@ class Recorder:
         self._record("input", name, out)
         return out
 
-    def close(self):
-        """Forget the frames kept for numbering (they hold the computation's arrays)."""
-        self._alive.clear()
+    # -- the rest is the base's ------------------------------------------------------------
+    def cos(self, angle):
+        return self.base.cos(angle)
 
+    def sin(self, angle):
+        return self.base.sin(angle)
 
-class _Activated:
-    """``with _Activated(arithmetic) as recorder``: the arithmetic (a desk calculator with
-    its Decimal context) made current, wrapped in a :class:`Recorder`."""
+    def tan(self, angle):
+        return self.base.tan(angle)
 
-    def __init__(self, arithmetic):
-        self.arithmetic = arith.FLOAT64 if arithmetic is None else arithmetic
-        self.recorder = Recorder(self.arithmetic)
+    def sec(self, angle):
+        return self.base.sec(angle)
 
-    def __enter__(self):
-        if isinstance(self.arithmetic, DeskCalculator):
-            self.arithmetic.__enter__()
-        self._token = arith.activate(self.recorder)
-        return self.recorder
+    def arctan2(self, y, x):
+        return self.base.arctan2(y, x)
 
-    def __exit__(self, *exc):
-        arith.deactivate(self._token)
-        if isinstance(self.arithmetic, DeskCalculator):
-            self.arithmetic.__exit__(*exc)
-        self.recorder.close()
-        return False
+    def arcsin(self, value):
+        return self.base.arcsin(value)
+
+    def sqrt(self, value):
+        return self.base.sqrt(value)
+
+    def solve(self, matrix, rhs):
+        return self.base.solve(matrix, rhs)
 
 
 # --- from entries to forms ----------------------------------------------------------------
@@ -403,21 +418,6 @@ class Computation:
         return [f.name for f in self.forms]
 
 
-def default_tolerance(arithmetic):
-    """The stopping rule: no y-parallax changes by more than this between two
-    approximations (mm).
-
-    On the desk calculator two units of the written parallax (0.002 mm): each written
-    parallax carries half a unit of its own rounding and about a unit from the five-place
-    tables, so two successive parallaxes of a converged desk computation can differ by two
-    units and the approximation otherwise runs on in a cycle between such values (seen on
-    the synthetic pairs). In float64 1e-4 mm (the ``jerie pair`` default).
-    """
-    if isinstance(arithmetic, DeskCalculator):
-        return 2 * arithmetic.quantum("parallax")
-    return 1e-4
-
-
 def _model_forms(model_blocks, rows, steps, roles, method, prefix="", label=""):
     """The forms of one relative orientation and what follows it, from its blocks.
 
@@ -466,11 +466,8 @@ def _model_forms(model_blocks, rows, steps, roles, method, prefix="", label=""):
 
 
 def _tolerance_for(recorder, tolerance):
-    if tolerance is None:
-        tolerance = default_tolerance(recorder.base)
-    if isinstance(recorder.base, DeskCalculator):
-        return recorder.base.to_decimal(tolerance)
-    return tolerance
+    """The stopping rule in the recorder's arithmetic (default: the arithmetic's own)."""
+    return recorder.number(recorder.default_tolerance if tolerance is None else tolerance)
 
 
 def pair_forms(x, y, x_star, y_star, f, roles, points=None, method="mountain",
@@ -488,7 +485,7 @@ def pair_forms(x, y, x_star, y_star, f, roles, points=None, method="mountain",
     arithmetic : None (float64), a :class:`jerie.hand.desk.DeskCalculator`, or the formula
         arithmetic of :mod:`jerie.hand.sheet`.
     tolerance : stop when no y-parallax changes by more than this (mm); default
-        :func:`default_tolerance`.
+        the arithmetic's (:attr:`jerie.arith.Arithmetic.default_tolerance`).
 
     Returns
     -------
@@ -501,7 +498,7 @@ def pair_forms(x, y, x_star, y_star, f, roles, points=None, method="mountain",
     n = len(np.asarray(x))
     points = [str(i + 1) for i in range(n)] if points is None else [str(p) for p in points]
     roles = np.asarray(roles, dtype=int)
-    with _Activated(arithmetic) as recorder:
+    with Recorder(arithmetic) as recorder:
         xs = [arith.asarray(np.asarray(a, dtype=float), name)
               for a, name in zip((x, y, x_star, y_star), READINGS)]
         F = arith.asarray(float(f), "f")
@@ -549,7 +546,7 @@ def strip_forms(observations, f, control, method="mountain", arithmetic=None,
     """
     from ..strip import form_strip
 
-    with _Activated(arithmetic) as recorder:
+    with Recorder(arithmetic) as recorder:
         F = arith.asarray(float(f), "f")
         strip = form_strip(observations, F, control, method=method,
                            tolerance=_tolerance_for(recorder, tolerance),
@@ -625,72 +622,51 @@ def strip_forms(observations, f, control, method="mountain", arithmetic=None,
 
 # --- display and export -------------------------------------------------------------------
 
-DISPLAY_DECIMALS = {"coordinate": 3, "parallax": 3, "ratio": 6, "function": 5, "factor": 6,
-                    "quotient": 7, "length": 3, "angle": 6, "element": 6, "input": 3}
+DISPLAY_DECIMALS = arith.SHOWN_DECIMALS
 """Decimals shown for the float64 forms, per kind (the desk's decimals; angles and
-elements in radians); :func:`classroom.display.show_form` adds ``extra`` decimals to see beyond them."""
+elements in radians); :func:`classroom.display.show_form` adds ``extra`` decimals to see
+beyond them."""
+
+_ANGLES = {ELEMENT_NAMES[e] for e in ("omega", "phi", "kappa")}
 
 
-def _is_decimal(v):
-    return isinstance(v, Decimal)
-
-
-def display_value(value, kind, desk=None, extra=3):
-    """A form's value as shown: desk values exactly as written (angles in the desk's unit),
-    other numbers rounded to the kind's decimals plus ``extra``."""
+def display_value(value, kind, arithmetic=None, extra=3):
+    """A form's value as shown, as the ``arithmetic`` that made it writes it
+    (:meth:`jerie.arith.Arithmetic.form_text`; default float64): desk values exactly as
+    written (angles in the desk's unit), float numbers rounded to the kind's decimals plus
+    ``extra``."""
     if isinstance(value, np.ndarray) and value.ndim == 0:
         value = value[()]
     if value is None:
         return ""
     if isinstance(value, str):
         return value
-    if _is_decimal(value):
-        if value.is_zero():
-            value = value.copy_abs()
-        if kind == "angle" and desk is not None:
-            return desk.format_angle(value)
-        if kind == "element" and desk is not None:
-            return f"{value:f}"
-        return f"{value:f}"
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        return str(value)
-    if not np.isfinite(number):
-        return ""
-    decimals = DISPLAY_DECIMALS.get(kind, 6) + extra
-    text = f"{number:.{decimals}f}"
-    return text[1:] if text.startswith("-") and not text.strip("-0.") else text
+    return (arith.FLOAT64 if arithmetic is None else arithmetic).form_text(value, kind, extra)
 
 
-def display_frame(form, frame, desk=None, extra=3):
-    """A DataFrame of strings: the form as printed."""
+def display_frame(form, frame, arithmetic=None, extra=3):
+    """A DataFrame of strings: the form as printed (values as ``arithmetic`` writes them)."""
     out = frame.copy()
     if form.group == "elements":
         for column in out.columns:
-            out[column] = [display_value(v, "angle" if i in ("ω", "φ", "κ") else "ratio", desk,
+            out[column] = [display_value(v, "angle" if i in _ANGLES else "ratio", arithmetic,
                                          extra) for i, v in zip(out.index, out[column])]
         return out
     if "quantity" in out.columns and "value" in out.columns:
-        out["value"] = [display_value(v, form.kinds.get(q, ""), desk, extra)
+        out["value"] = [display_value(v, form.kinds.get(q, ""), arithmetic, extra)
                         for q, v in zip(out["quantity"], out["value"])]
         return out
     for column in out.columns:
         kind = form.kinds.get(column, "")
-        out[column] = [display_value(v, kind, desk, extra) for v in out[column]]
+        out[column] = [display_value(v, kind, arithmetic, extra) for v in out[column]]
     return out
 
 
-def _desk_of(computation):
-    a = computation.arithmetic
-    return a if isinstance(a, DeskCalculator) else None
-
-
-def form_text(form, desk=None, extra=3) -> str:
+def form_text(form, arithmetic=None, extra=3) -> str:
     """A form as plain text: its title, its constants, its rows."""
     lines = [form.title]
     for frame in form.frames():
-        shown = display_frame(form, frame, desk, extra)
+        shown = display_frame(form, frame, arithmetic, extra)
         index = frame is form.body
         lines.append(shown.to_string(index=index))
     return "\n".join(lines)
@@ -702,7 +678,7 @@ def write_csv(computation, directory, extra=3) -> list:
     with the kind's decimals + ``extra``. Returns the paths written."""
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
-    desk = _desk_of(computation)
+    desk = computation.arithmetic
     written = []
     for number, form in enumerate(computation.forms, start=1):
         stem = f"{number:02d}_{form.name}"
@@ -719,7 +695,7 @@ def write_csv(computation, directory, extra=3) -> list:
 
 def computation_text(computation, extra=3) -> str:
     """Every form of a computation as plain text, numbered, in the order filled in."""
-    desk = _desk_of(computation)
+    desk = computation.arithmetic
     parts = []
     for number, form in enumerate(computation.forms, start=1):
         text = form_text(form, desk, extra)

@@ -33,6 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .. import arith
 from .desk import gauss_elimination
 
 # --- the formula arithmetic ---------------------------------------------------------------
@@ -182,7 +183,7 @@ FUNCTIONS = {"cos": ("COS", math.cos), "sin": ("SIN", math.sin), "tan": ("TAN", 
              "sqrt": ("SQRT", math.sqrt)}
 
 
-class Formulas:
+class Formulas(arith.Arithmetic):
     """The spreadsheet arithmetic: numbers are :class:`Node` objects (see the module
     docstring). Readings become input cells, written quantities formula cells."""
 
