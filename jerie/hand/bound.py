@@ -196,9 +196,9 @@ def _function(x, value, slope):
     return Effects(value, x.i, slope * x.d)
 
 
-KEPT = 64
-"""A written quantity depending on more roundings than this is kept as a quantity of its
-own (:class:`_Probe`)."""
+KEPT = 8
+"""A written constant of a form (a scalar: an element, a factor of the approximation)
+depending on more roundings than this is kept as a quantity of its own (:class:`_Probe`)."""
 
 
 class _Probe(arith.Float64):
@@ -206,10 +206,11 @@ class _Probe(arith.Float64):
     look-up, inverse look-up and square root adds a rounding of the desk calculator
     ``desk``, at its bound (:func:`rounding_bound`).
 
-    A written quantity that depends on more than :data:`KEPT` roundings is kept: its
-    effects are stored once (``kept``, in the order written) and the value written
-    depends on it through one index (below zero), so that the numbers computed from the
-    elements do not each hold the effects of every rounding of the six points.
+    A written scalar (a constant of the form, not a column along the points) that depends
+    on more than :data:`KEPT` roundings is kept: its effects are stored once (``kept``, in
+    the order written) and the value written depends on it through one index (below
+    zero), so that the numbers computed from the elements for every point do not each
+    hold the effects of every rounding of the six points.
     """
 
     name = "probe"
@@ -261,7 +262,8 @@ class _Probe(arith.Float64):
     def written(self, value, kind, name=None):
         if kind not in self.desk.places:
             raise ValueError(f"unknown kind of quantity {kind!r}")
-        return self._each(lambda e: self._rounded(e, self._written_bound(kind, e.v), True)
+        keep = np.ndim(value) == 0
+        return self._each(lambda e: self._rounded(e, self._written_bound(kind, e.v), keep)
                           if e is not None else None, value)
 
     def _lookup(self, name, fn, slope, angle):
