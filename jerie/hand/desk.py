@@ -418,34 +418,38 @@ class DeskCalculator(arith.Arithmetic):
     def _reduce(self, function, t):
         """Reduce an argument t (written unit) to [0, quarter] by the usual identities.
 
-        Returns (function to look up, reduced argument, sign).
+        The computer looks up the magnitude and writes the sign (sin and tan are odd, cos
+        and sec even), so an angle within a quarter circle is looked up as it is, every
+        digit kept. Returns (function to look up, reduced argument, sign).
         """
         if self.angle_unit == "radian":
             half = _PI
         else:
             half = 2 * _QUARTER[self.angle_unit]
         quarter = half / 2
-        if function in ("sin", "cos", "sec"):
-            t = t % (2 * half)                      # Decimal %: sign of the dividend
-            if t < 0:
-                t += 2 * half
         sign = 1
+        if t < 0:
+            t = -t
+            if function in ("sin", "tan"):
+                sign = -1
+        if t <= quarter:
+            return function, t, sign
+        if function in ("sin", "cos", "sec"):
+            t = t % (2 * half)
         if function == "sin":
             if t > half:
-                t, sign = t - half, -1
+                t, sign = t - half, -sign
             if t > quarter:
                 t = half - t
         elif function in ("cos", "sec"):
             if t > half:
                 t = 2 * half - t
             if t > quarter:
-                t, sign = half - t, -1
+                t, sign = half - t, -sign
         elif function == "tan":
             t = t % half
-            if t < 0:
-                t += half
             if t > quarter:
-                t, sign = half - t, -1
+                t, sign = half - t, -sign
         return function, t, sign
 
     def lookup(self, function, angle):

@@ -23,17 +23,21 @@ Python float64 values.
 from __future__ import annotations
 
 import csv
+import decimal
 import math
 import numbers
+import operator
 import shutil
 import subprocess
 import tempfile
 from dataclasses import dataclass, field
+from decimal import Decimal
 from pathlib import Path
 
 import numpy as np
 
 from .. import arith
+from ..parallax import ELEMENTS
 from .desk import gauss_elimination
 
 # --- the formula arithmetic ---------------------------------------------------------------
@@ -60,19 +64,24 @@ class Node:
     computation takes the float64 run's path.
     """
 
-    __slots__ = ("value", "op", "args", "cell")
+    __slots__ = ("value", "op", "args", "cell", "digits")
 
-    def __init__(self, value, op, args=()):
+    def __init__(self, value, op, args=(), digits=None):
         self.value = float(value)
         self.op = op
         self.args = args
         self.cell = None
+        self.digits = digits        # ROUND(..., digits) around the formula (the desk's)
 
     # arithmetic, with the folding of exact zeros and ones that the code's literals make
     def _binary(self, other, op, reflected=False):
         if not (isinstance(other, Node) or _is_number(other)):
             return NotImplemented
         a, b = (other, self) if reflected else (self, other)
+        return type(self).combine(op, a, b)
+
+    @classmethod
+    def combine(cls, op, a, b):
         return combine(op, a, b)
 
     def __add__(self, other):
@@ -147,35 +156,45 @@ class Node:
         return f"Node({self.value!r}, {self.op})"
 
 
-def combine(op, a, b):
-    """a op b as a Node; exact literal zeros and ones fold away (0 + x = x, x * 0 = 0)."""
+_FOLDED = object()
+
+
+def fold(op, a, b, zero=0.0):
+    """The literal folding of a op b: 0 + x = x, x - 0 = x, 0 - x = -x, x * 0 = ``zero``,
+    1 * x = x, x / 1 = x; :data:`_FOLDED` where nothing folds."""
     if op == "+":
         if _is_number(a) and a == 0:
             return b
         if _is_number(b) and b == 0:
             return a
-        value = _value(a) + _value(b)
     elif op == "-":
         if _is_number(b) and b == 0:
             return a
         if _is_number(a) and a == 0:
             return -b
-        value = _value(a) - _value(b)
     elif op == "*":
         if (_is_number(a) and a == 0) or (_is_number(b) and b == 0):
-            return 0.0
+            return zero
         if _is_number(a) and a == 1:
             return b
         if _is_number(b) and b == 1:
             return a
-        value = _value(a) * _value(b)
     elif op == "/":
         if _is_number(b) and b == 1:
             return a
-        value = _value(a) / _value(b)
-    else:
-        value = _value(a) ** _value(b)
-    return Node(value, op, (a, b))
+    return _FOLDED
+
+
+_OPERATORS = {"+": operator.add, "-": operator.sub, "*": operator.mul, "/": operator.truediv,
+              "^": operator.pow}
+
+
+def combine(op, a, b):
+    """a op b as a Node; exact literal zeros and ones fold away (0 + x = x, x * 0 = 0)."""
+    folded = fold(op, a, b)
+    if folded is not _FOLDED:
+        return folded
+    return Node(_OPERATORS[op](_value(a), _value(b)), op, (a, b))
 
 
 FUNCTIONS = {"cos": ("COS", math.cos), "sin": ("SIN", math.sin), "tan": ("TAN", math.tan),
@@ -238,6 +257,332 @@ class Formulas(arith.Arithmetic):
         return gauss_elimination(matrix, rhs)
 
 
+# --- the desk spreadsheet: the desk calculator's arithmetic as formulas -------------------
+
+TABLES = "Tables"
+"""The sheet of the printed tables in the desk workbook."""
+
+TABLE_COLUMNS = {"argument": "A", "sin": "B", "cos": "C", "tan": "D", "sec": "E"}
+
+
+def _decimal(x):
+    """A number of the desk spreadsheet as a Decimal (its value; literals exactly)."""
+    if isinstance(x, DeskNode):
+        return x.value
+    if isinstance(x, Decimal):
+        return x
+    if isinstance(x, (int, np.integer)) and not isinstance(x, (bool, np.bool_)):
+        return Decimal(int(x))
+    return Decimal(repr(float(x)))
+
+
+def _machine(value):
+    """The digits kept when the machine rounded an operation (its ten significant digits),
+    or None when the operation was exact: from the flags of the current Decimal context."""
+    context = decimal.getcontext()
+    if context.flags[decimal.Inexact] and value.is_finite() and not value.is_zero():
+        return context.prec - 1 - value.adjusted()
+    return None
+
+
+def _exactly(function, *operands):
+    """function(*operands) in the current Decimal context, and the digits it was rounded
+    to (None: exact)."""
+    context = decimal.getcontext()
+    context.clear_flags()
+    value = function(*operands)
+    return value, _machine(value)
+
+
+class DeskNode(Node):
+    """A number of the desk spreadsheet: its ``value`` as the desk calculator has it (a
+    Decimal) and how it was computed. An operation that the machine's ten digits could not
+    hold exactly carries ``digits``: its formula is ``ROUND(..., digits)``, the machine's
+    rounding to ten significant digits, so the spreadsheet rounds where the desk calculator
+    did. ``op`` as for :class:`Node`, and ``"MATCH"`` / ``"INDEX"`` (a look-up in the sheet
+    :data:`TABLES`), ``"SIGNED"`` (the sign of an angle given to a tabulated value)."""
+
+    __slots__ = ()
+
+    def __init__(self, value, op, args=(), digits=None):
+        self.value = value
+        self.op = op
+        self.args = args
+        self.cell = None
+        self.digits = digits
+
+    @classmethod
+    def combine(cls, op, a, b):
+        folded = fold(op, a, b, zero=0)
+        if folded is not _FOLDED:
+            return folded
+        value, digits = _exactly(_OPERATORS[op], _decimal(a), _decimal(b))
+        return DeskNode(value, op, (a, b), digits)
+
+    def __neg__(self):
+        value, digits = _exactly(operator.neg, self.value)
+        return DeskNode(value, "neg", (self,), digits)
+
+    def __abs__(self):
+        value, digits = _exactly(operator.abs, self.value)
+        return DeskNode(value, "ABS", (self,), digits)
+
+    def __lt__(self, other):
+        return self.value < _decimal(other)
+
+    def __le__(self, other):
+        return self.value <= _decimal(other)
+
+    def __gt__(self, other):
+        return self.value > _decimal(other)
+
+    def __ge__(self, other):
+        return self.value >= _decimal(other)
+
+    def __eq__(self, other):
+        return isinstance(other, (Node, numbers.Number)) and self.value == _decimal(other)
+
+    def __float__(self):
+        return float(self.value)
+
+    def __format__(self, spec):
+        return format(float(self.value), spec)
+
+    __hash__ = object.__hash__
+
+    def __repr__(self):
+        return f"DeskNode({self.value!r}, {self.op})"
+
+
+def _rounded(x, quantum, rounding, op="written"):
+    """x rounded to ``quantum`` (a written quantity, a tabulated value): ROUND(x, digits)."""
+    value = _decimal(x).quantize(quantum, rounding=rounding)
+    if value.is_zero():
+        value = value.copy_abs()
+    return DeskNode(value, op, (x,), -quantum.as_tuple().exponent)
+
+
+class DeskFormulas(arith.Arithmetic):
+    """The desk spreadsheet's arithmetic: the desk calculator ``desk``
+    (:class:`jerie.hand.desk.DeskCalculator`) whose numbers are :class:`DeskNode` objects.
+
+    Every value is the desk calculator's own (the same Decimal operations in the same
+    context), and every formula says how the computer got it: a written quantity is
+    ``ROUND(formula, digits)`` with the decimals of its form, an operation the machine
+    rounded is ``ROUND(..., digits)`` to its ten significant digits, and sin, cos, tan, sec
+    are looked up in the sheet :data:`TABLES` (the five-place tables the desk calculator
+    uses) with the same linear interpolation: ``MATCH`` finds the entry below the argument,
+    ``INDEX`` reads it and the next, the difference times the fraction of the interval,
+    ``ROUND(..., 5)``. arctan2 and arcsin interpolate inversely in the same tables.
+    LibreOffice recomputes the desk computation digit for digit (tests/test_sheet_desk.py).
+
+    The look-ups take angles within a quarter circle (those of aerial photographs; the
+    sign of sin and tan follows the angle's); the quadrant of arctan2 and the digits of
+    each machine rounding are those of this computation (a reading changed in the
+    spreadsheet keeps them).
+    """
+
+    name = "desk formulas"
+
+    def __init__(self, desk=None):
+        from .desk import DeskCalculator
+
+        self.desk = DeskCalculator() if desk is None else desk
+
+    # -- what the arithmetic owns: the desk calculator's ---------------------------------
+    def __enter__(self):
+        self.desk.__enter__()
+        return super().__enter__()
+
+    def __exit__(self, *exc):
+        super().__exit__(*exc)
+        self.desk.__exit__(*exc)
+        return False
+
+    @property
+    def default_tolerance(self):
+        return self.desk.default_tolerance
+
+    def number(self, value):
+        return self.desk.number(value)
+
+    def form_digits(self, kind):
+        return self.desk.form_digits(kind)
+
+    def form_text(self, value, kind, extra=3) -> str:
+        return self.desk.form_text(_decimal(value) if isinstance(value, DeskNode) else value,
+                                   kind, extra)
+
+    # -- the operations ------------------------------------------------------------------
+    @staticmethod
+    def _each(fn, *values):
+        arrays = np.broadcast_arrays(*(np.asarray(v, dtype=object) for v in values))
+        out = np.empty(arrays[0].shape, dtype=object)
+        for index in np.ndindex(out.shape):
+            out[index] = fn(*(a[index] for a in arrays))
+        return out
+
+    def asarray(self, value, name=None):
+        if isinstance(value, np.ndarray) and value.dtype == object and any(
+                isinstance(v, DeskNode) for v in value.reshape(-1)):
+            return value
+        read = self.desk.asarray(value, name)
+        return self._each(lambda v: DeskNode(v, "input"), read)
+
+    def _written_one(self, v, kind):
+        desk = self.desk
+        if v is None:
+            return None
+        if not isinstance(v, DeskNode):          # a constant of the code
+            v = DeskNode(desk.to_decimal(v), "input")
+        if kind == "angle":
+            if desk.angle_unit == "radian":
+                return _rounded(v, desk._quantum_for(v.value, "angle"), desk.rounding)
+            in_unit = DeskNode.combine("*", v, desk.rho)
+            written = _rounded(in_unit, desk._quantum_for(_decimal(in_unit), "angle"),
+                               desk.rounding)
+            return DeskNode.combine("/", written, desk.rho)
+        return _rounded(v, desk._quantum_for(_decimal(v), kind), desk.rounding)
+
+    def written(self, value, kind, name=None):
+        if kind not in self.desk.places:
+            raise ValueError(f"unknown kind of quantity {kind!r}")
+        return self._each(lambda v: self._written_one(v, kind), value)
+
+    def _range(self, column, rows):
+        letter = TABLE_COLUMNS[column]
+        return f"{TABLES}!${letter}$2:${letter}${rows + 1}"
+
+    def _lookup(self, function, angle):
+        """sin, cos, tan or sec of ``angle`` (radians) from the table, as
+        :meth:`jerie.hand.desk.DeskCalculator.lookup` does it, in formulas."""
+        from ..errors import GeometryError
+
+        desk = self.desk
+        if not isinstance(angle, DeskNode):
+            return desk.lookup(function, _decimal(angle))
+        t = abs(DeskNode.combine("*", angle, desk.rho))
+        _, reduced, _ = desk._reduce(function, t.value)
+        if reduced != t.value:
+            raise GeometryError(f"{function} of {angle.value} rad: the desk spreadsheet looks "
+                                f"up angles within a quarter circle")
+        table = desk.table(function)
+        h = desk.interval
+        i = int(t.value // h)
+        if i >= len(table) - 1 or table[i + 1] is None:
+            raise GeometryError(f"{function} of {angle.value} rad lies beyond the printed table")
+        rows = len(table)
+        position = DeskNode(Decimal(i + 1), "MATCH", (t, self._range("argument", rows), None))
+        start = DeskNode(i * h, "INDEX", (self._range("argument", rows), position, 0))
+        lo = DeskNode(table[i], "INDEX", (self._range(function, rows), position, 0))
+        hi = DeskNode(table[i + 1], "INDEX", (self._range(function, rows), position, 1))
+        theta = (t - start) / h
+        value = _rounded(lo + theta * (hi - lo), Decimal(1).scaleb(-desk.table_places),
+                         desk.rounding, op="ROUND")
+        if function in ("sin", "tan") and angle.value < 0:
+            return DeskNode(-value.value, "SIGNED", (angle, value))
+        if function in ("sin", "tan"):
+            return DeskNode(value.value, "SIGNED", (angle, value))
+        return value
+
+    def _inverse(self, function, value):
+        """The angle (written unit) whose ``function`` (sin or tan) is ``value`` (>= 0), by
+        inverse interpolation (:meth:`jerie.hand.desk.DeskCalculator.inverse`), in
+        formulas."""
+        desk = self.desk
+        table = desk.table(function)
+        top = len(table) - 1 if table[-1] is not None else len(table) - 2
+        entries = table[:top + 1]
+        v = value.value
+        import bisect
+
+        i = bisect.bisect_right(entries, v) - 1
+        i = min(max(i, 0), top - 1)
+        rows = top + 1
+        position = DeskNode(Decimal(i + 1), "MATCH", (value, self._range(function, rows), top))
+        lo = DeskNode(entries[i], "INDEX", (self._range(function, rows), position, 0))
+        hi = DeskNode(entries[i + 1], "INDEX", (self._range(function, rows), position, 1))
+        theta = Decimal("0.5") if entries[i + 1] == entries[i] else (value - lo) / (hi - lo)
+        return ((position - 1) + theta) * desk.interval
+
+    def _signed(self, of, t):
+        """t with the sign of ``of`` (SIGN(of)*t)."""
+        return DeskNode(-t.value if of.value < 0 else t.value, "SIGNED", (of, t))
+
+    def _arctan2_one(self, y, x):
+        from .desk import _PI, _QUARTER
+
+        desk = self.desk
+        if not isinstance(y, DeskNode) and not isinstance(x, DeskNode):
+            return desk._arctan2_one(_decimal(y), _decimal(x))
+        y = y if isinstance(y, DeskNode) else DeskNode(_decimal(y), "input")
+        half = _PI * desk.rho if desk.angle_unit == "radian" else 2 * _QUARTER[desk.angle_unit]
+        if _decimal(x) == 0:
+            t = DeskNode(_decimal(half) / 2, "input") if y.value != 0 else DeskNode(
+                Decimal(0), "input")
+        else:
+            t = self._inverse("tan", abs(y / x))
+        if _decimal(x) < 0:
+            t = DeskNode.combine("-", half, t)
+        return DeskNode.combine("/", self._signed(y, t), desk.rho)
+
+    def _arcsin_one(self, v):
+        if not isinstance(v, DeskNode):
+            return self.desk._arcsin_one(_decimal(v))
+        if abs(v.value) > 1:
+            from ..errors import GeometryError
+
+            raise GeometryError(f"arcsin of {v.value}: not a sine")
+        t = self._inverse("sin", abs(v))
+        return DeskNode.combine("/", self._signed(v, t), self.desk.rho)
+
+    def cos(self, angle):
+        return self._each(lambda a: self._lookup("cos", a), angle)
+
+    def sin(self, angle):
+        return self._each(lambda a: self._lookup("sin", a), angle)
+
+    def tan(self, angle):
+        return self._each(lambda a: self._lookup("tan", a), angle)
+
+    def sec(self, angle):
+        return self._each(lambda a: self._lookup("sec", a), angle)
+
+    def arctan2(self, y, x):
+        return self._each(self._arctan2_one, y, x)
+
+    def arcsin(self, value):
+        return self._each(self._arcsin_one, value)
+
+    def sqrt(self, value):
+        def one(v):
+            value, digits = _exactly(Decimal.sqrt, _decimal(v))
+            return DeskNode(value, "SQRT", (v,), digits)
+        return self._each(one, value)
+
+    def solve(self, matrix, rhs):
+        """Gauss's elimination (:func:`jerie.hand.desk.gauss_elimination`), as on the desk
+        calculator's form."""
+        return gauss_elimination(matrix, rhs)
+
+    def tables(self):
+        """The cells of the sheet :data:`TABLES`: the printed tables of the desk calculator
+        (argument in the written unit, sin, cos, tan, sec), (row, column, value, kind)."""
+        from .desk import WRITTEN_UNIT
+
+        desk = self.desk
+        columns = ("sin", "cos", "tan", "sec")
+        tables = {f: desk.table(f) for f in columns}
+        cells = [(1, 1, f"argument ({WRITTEN_UNIT[desk.angle_unit]})", None)]
+        cells += [(1, 2 + j, f, None) for j, f in enumerate(columns)]
+        for i in range(len(tables["sin"])):
+            cells.append((2 + i, 1, i * desk.interval, "table"))
+            for j, f in enumerate(columns):
+                if tables[f][i] is not None:
+                    cells.append((2 + i, 2 + j, tables[f][i], "table"))
+        return cells
+
+
 # --- rendering ----------------------------------------------------------------------------
 
 def column_letter(index):
@@ -270,10 +615,17 @@ def render(x, sheet, top=False):
         return (text, _PREC["neg"]) if float(x) < 0 else (text, _ATOM)
     if x.cell is not None and not top:
         return reference(x.cell, sheet), _ATOM
-    op, args = x.op, x.args
-    if op == "input":
+    if x.op == "input":
         return _number(x.value), _ATOM
-    if op == "written":
+    text, prec = _render_operation(x, sheet)
+    if x.digits is not None:                 # the desk's rounding: written, or the machine's
+        return f"ROUND({text},{x.digits})", _ATOM
+    return text, prec
+
+
+def _render_operation(x, sheet):
+    op, args = x.op, x.args
+    if op in ("written", "ROUND"):
         return render(args[0], sheet)
     if op in ("+", "-", "*", "/"):
         prec = _PREC[op]
@@ -302,6 +654,20 @@ def render(x, sheet, top=False):
         a, _ = render(args[0], sheet)
         b, _ = render(args[1], sheet)
         return f"ATAN2({a},{b})", _ATOM
+    if op == "MATCH":            # the row of the largest entry not above the argument
+        value, where, top = args
+        text = f"MATCH({render(value, sheet)[0]},{where},1)"
+        return (f"MIN({text},{top})" if top is not None else text), _ATOM
+    if op == "INDEX":
+        where, position, offset = args
+        row, rp = render(position, sheet)
+        return f"INDEX({where},{row}{f'+{offset}' if offset else ''})", _ATOM
+    if op == "SIGNED":           # a tabulated value with the sign of the angle
+        of, value = args
+        inner, ip = render(value, sheet)
+        if ip <= _PREC["*"] or ip == _PREC["neg"]:
+            inner = f"({inner})"
+        return f"SIGN({render(of, sheet)[0]})*{inner}", _PREC["*"]
     inner = ",".join(render(a, sheet)[0] for a in args)
     return f"{op}({inner})", _ATOM
 
@@ -311,7 +677,7 @@ def render(x, sheet, top=False):
 NUMBER_FORMATS = {"coordinate": "0.000000", "parallax": "0.000000", "input": "0.000",
                   "ratio": "0.000000000", "function": "0.00000000", "factor": "0.000000000",
                   "quotient": "0.0000000000", "length": "0.000000", "angle": "0.000000000",
-                  "element": "0.000000000"}
+                  "element": "0.000000000", "table": "0.00000"}
 
 
 @dataclass
@@ -370,13 +736,28 @@ def _scalar(value):
     return value
 
 
-def build_workbook(computation, result_nodes=None, extra_sheets=()) -> Workbook:
-    """The workbook of a computation made in the :class:`Formulas` arithmetic.
+RESULT_HEADER = ("model", "omega", "phi", "kappa", "by/bx", "bz/bx")
+"""The header of the sheet ``Result``: a row per model, the elements in radians and ratios."""
+
+
+def result_models(result):
+    """[(model number, Elements)] of a computation's result: the one pair, or every model
+    of a strip in strip order."""
+    models = getattr(result, "models", None)
+    if models is None:
+        return [(1, result.elements)]
+    return [(m, model.pair.elements) for m, model in enumerate(models, start=1)]
+
+
+def build_workbook(computation, models=None, extra_sheets=()) -> Workbook:
+    """The workbook of a computation made in the :class:`Formulas` or :class:`DeskFormulas`
+    arithmetic.
 
     Every form becomes a sheet; every Node in it gets its cell (the first place it appears;
-    later places refer to it). ``result_nodes`` (default the final elements of a pair)
-    are the five quantities of the sheet ``Result`` (A1:A5 labels, B1:B5 formulas);
-    ``extra_sheets`` (name, [(row, column, value)]) are added after it.
+    later places refer to it). The sheet ``Result``: the header :data:`RESULT_HEADER`, then
+    a row per model of ``models`` ([(model, Elements)], default :func:`result_models`),
+    each element a formula (the cell of the final element); ``extra_sheets`` (name,
+    [(row, column, value, kind)]) are added after it.
     """
     from openpyxl import Workbook as Book
 
@@ -401,23 +782,24 @@ def build_workbook(computation, result_nodes=None, extra_sheets=()) -> Workbook:
                 continue
             else:
                 plain.append((name, coordinate, value, kind))
-    if result_nodes is None:
-        result_nodes = [("omega", computation.result.elements.omega),
-                        ("phi", computation.result.elements.phi),
-                        ("kappa", computation.result.elements.kappa),
-                        ("by/bx", computation.result.elements.by_bx),
-                        ("bz/bx", computation.result.elements.bz_bx)]
+    if models is None:
+        models = result_models(computation.result)
     ws = book.create_sheet("Result")
     sheets["Result"] = ws
-    for i, (label, node) in enumerate(result_nodes, start=1):
-        plain.append(("Result", f"A{i}", label, None))
-        node = _scalar(node)
-        if isinstance(node, Node):
-            if node.cell is None:
-                node.cell = ("Result", f"B{i}")
-            placed.append(("Result", f"B{i}", node, "element"))
-        else:
-            plain.append(("Result", f"B{i}", node, "element"))
+    for j, label in enumerate(RESULT_HEADER, start=1):
+        plain.append(("Result", f"{column_letter(j)}1", label, None))
+    for row, (model, elements) in enumerate(models, start=2):
+        plain.append(("Result", f"A{row}", model, None))
+        for j, (name, node) in enumerate(zip(ELEMENTS, elements), start=2):
+            node = _scalar(node)
+            coordinate = f"{column_letter(j)}{row}"
+            kind = "angle" if name in ("omega", "phi", "kappa") else "ratio"
+            if isinstance(node, Node):
+                if node.cell is None:
+                    node.cell = ("Result", coordinate)
+                placed.append(("Result", coordinate, node, kind))
+            else:
+                plain.append(("Result", coordinate, node, kind))
     for sheet_name, cells in extra_sheets:
         ws = book.create_sheet(sheet_name)
         sheets[sheet_name] = ws
@@ -456,16 +838,29 @@ def build_workbook(computation, result_nodes=None, extra_sheets=()) -> Workbook:
     return out
 
 
+def _arithmetic(desk):
+    """The formula arithmetic: float64 (``desk`` None) or the desk calculator ``desk``."""
+    return Formulas() if desk is None else DeskFormulas(desk)
+
+
+def _tables(arithmetic, desk):
+    """The sheet of the printed tables, for the desk spreadsheet."""
+    return [] if desk is None else [(TABLES, arithmetic.tables())]
+
+
 def pair_workbook(x, y, x_star, y_star, f, roles, points=None, method="mountain",
-                  tolerance=1e-4, max_iterations=50):
-    """The live spreadsheet of one dependent pair (float64 formulas). Returns
+                  tolerance=None, max_iterations=50, desk=None):
+    """The live spreadsheet of one dependent pair: float64 formulas, or with ``desk`` (a
+    :class:`jerie.hand.desk.DeskCalculator`) the desk calculator's (:class:`DeskFormulas`,
+    and the sheet :data:`TABLES`). ``tolerance`` default: the arithmetic's. Returns
     (Workbook, Computation)."""
     from .forms import pair_forms
 
+    arithmetic = _arithmetic(desk)
     computation = pair_forms(x, y, x_star, y_star, f, roles, points=points, method=method,
-                             arithmetic=Formulas(), tolerance=tolerance,
+                             arithmetic=arithmetic, tolerance=tolerance,
                              max_iterations=max_iterations)
-    return build_workbook(computation), computation
+    return build_workbook(computation, extra_sheets=_tables(arithmetic, desk)), computation
 
 
 # --- LibreOffice --------------------------------------------------------------------------
@@ -532,21 +927,20 @@ def cell_of(sheets, sheet, coordinate):
     return rows[row - 1][column - 1]
 
 
-def strip_workbook(observations, f, control, method="mountain", tolerance=1e-4,
-                   levelling="first-order", max_iterations=50):
-    """The live spreadsheet of a strip (float64 formulas): every form a sheet; ``Result``
-    A1:B5 the elements of the last model's relative orientation, and a sheet ``Photos``
-    with the projection centres and elements of every photograph (formulas). Returns
+def strip_workbook(observations, f, control, method="mountain", tolerance=None,
+                   levelling="first-order", max_iterations=50, desk=None):
+    """The live spreadsheet of a strip, float64 formulas or with ``desk`` the desk
+    calculator's: every form a sheet; ``Result`` the elements of every model's relative
+    orientation, and a sheet ``Photos`` with the projection centres and elements of every
+    photograph (formulas); for the desk, the sheet :data:`TABLES`. Returns
     (Workbook, Computation)."""
     from .forms import strip_forms
 
-    computation = strip_forms(observations, f, control, method=method, arithmetic=Formulas(),
+    arithmetic = _arithmetic(desk)
+    computation = strip_forms(observations, f, control, method=method, arithmetic=arithmetic,
                               tolerance=tolerance, levelling=levelling,
                               max_iterations=max_iterations)
     strip = computation.result
-    last = strip.models[-1].pair.elements
-    result = [("omega", last.omega), ("phi", last.phi), ("kappa", last.kappa),
-              ("by/bx", last.by_bx), ("bz/bx", last.bz_bx)]
     cells = [(1, 1, "Projection centres and elements of the photographs in the strip "
                     "system (metres, radians)", None)]
     for j, label in enumerate(("photo", "X0", "Y0", "Z0", "omega", "phi", "kappa"), start=1):
@@ -559,6 +953,6 @@ def strip_workbook(observations, f, control, method="mountain", tolerance=1e-4,
             cells.append((row, 2 + j, centres[i, j], "length"))
         for j, angles in enumerate((strip.omega, strip.phi, strip.kappa)):
             cells.append((row, 5 + j, np.asarray(angles, dtype=object)[i], "angle"))
-    workbook = build_workbook(computation, result_nodes=result,
-                              extra_sheets=[("Photos", cells)])
+    workbook = build_workbook(computation,
+                              extra_sheets=[("Photos", cells)] + _tables(arithmetic, desk))
     return workbook, computation
