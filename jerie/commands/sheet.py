@@ -4,10 +4,14 @@ operation counts of the hand computation (section 12).
 Without FILE the built-in worked example: a three-photograph strip over mountainous terrain
 computed in desk-calculator arithmetic, every form printed, and beside it the float64 run
 with the derived bound of their difference. With FILE (the ``jerie pair`` format) one
-dependent pair, in float64 unless ``--desk``.
+dependent pair, in float64 unless ``--desk``. ``--xlsx`` writes the live spreadsheet (in
+the desk calculator's arithmetic with ``--desk``), ``--json`` prints the final elements of
+every model instead of the forms.
 """
 
 from __future__ import annotations
+
+import json
 
 import numpy as np
 
@@ -15,6 +19,7 @@ from ..hand.desk import ANGLE_UNITS, DeskCalculator
 from ..errors import GeometryError, InputError, NotConverged
 from ..hand.example import F as EXAMPLE_F
 from ..io import check_focal, read_pair
+from ..parallax import ELEMENTS
 from ..points import assign_roles
 from .pair import in_file, not_converged_message
 
@@ -55,7 +60,13 @@ def add_parser(sub):
     p.add_argument("--csv", metavar="DIR", help="write every form as CSV into DIR")
     p.add_argument("--xlsx", metavar="OUT.xlsx",
                    help="write the live spreadsheet: a sheet per form, every computed cell a "
-                        "formula (float64), a sheet Result with the final elements")
+                        "formula, a sheet Result with the final elements of every model; in "
+                        "float64, or with --desk in the desk calculator's arithmetic (each "
+                        "written quantity ROUND(formula, digits), sin, cos, tan, sec looked "
+                        "up in a sheet Tables)")
+    p.add_argument("--json", action="store_true",
+                   help="print the final elements of every model as JSON (radians, ratios, "
+                        "and the approximations made) instead of the forms")
     p.add_argument("--counts", action="store_true",
                    help="print the operation counts and hours per model (desk calculator) "
                         "instead of the forms")
@@ -110,6 +121,21 @@ def _comparison_text(comparison):
     return "\n".join(lines)
 
 
+def _json_text(result):
+    """The final elements of every model (strip order), radians and ratios, as JSON."""
+    from ..hand.sheet import result_models
+
+    models = getattr(result, "models", None)
+    pairs = [result] if models is None else [m.pair for m in models]
+    rows = []
+    for (model, elements), pair in zip(result_models(result), pairs):
+        rows.append({"model": model,
+                     **{name: float(np.asarray(value, dtype=object)[()])
+                        for name, value in zip(ELEMENTS, elements)},
+                     "iterations": int(pair.iterations)})
+    return json.dumps({"models": rows}, indent=2)
+
+
 def _counts_text(args, pair):
     from ..hand.counts import DeskTimes, model_counts, section7, section7_relief
 
@@ -156,7 +182,9 @@ def run(args):
         intro = ("Worked example: a three-photograph strip over mountainous terrain (relief "
                  f"20 % of the flying height), f = {f:g} mm, computed on the desk calculator "
                  f"({args.angles} five-place tables, 10 digits), method {args.method}.")
-        if args.counts:
+        if args.json:
+            outputs.append(_json_text(computation.result))
+        elif args.counts:
             pair = _first_pair(observations, computation.result, f)
             outputs.append(_counts_text(args, pair))
         else:
@@ -170,8 +198,8 @@ def run(args):
 
             workbook = strip_workbook(
                 observations, f, control, method=args.method,
-                max_iterations=args.max_iterations,
-                **({} if args.tolerance is None else {"tolerance": args.tolerance}))[0]
+                max_iterations=args.max_iterations, tolerance=args.tolerance,
+                desk=_desk(args) if args.desk else None)[0]
             _save(lambda: workbook.save(args.xlsx), args.xlsx, "workbook")
         converged = all(bool(m.pair.converged) for m in computation.result.models)
         where = "the worked example"
@@ -185,7 +213,9 @@ def run(args):
                                      max_iterations=args.max_iterations)
         except GeometryError as error:
             raise in_file(error, data, roles) from None
-        if args.counts:
+        if args.json:
+            outputs.append(_json_text(computation.result))
+        elif args.counts:
             outputs.append(_counts_text(args, (data.x, data.y, data.x_star, data.y_star,
                                                args.focal, roles)))
         else:
@@ -203,7 +233,7 @@ def run(args):
             workbook = pair_workbook(
                 data.x, data.y, data.x_star, data.y_star, args.focal, roles,
                 points=data.points, method=args.method, max_iterations=args.max_iterations,
-                **({} if args.tolerance is None else {"tolerance": args.tolerance}))[0]
+                tolerance=args.tolerance, desk=_desk(args) if args.desk else None)[0]
             _save(lambda: workbook.save(args.xlsx), args.xlsx, "workbook")
         converged = bool(computation.result.converged)
         where = data.path
