@@ -64,7 +64,7 @@ def recalculated(tmp_path_factory):
     book.book["Readings"]["E7"].value = float(pair.x_star[0]) + 0.020
     book.book.save(tmp / "changed.xlsx")
     cells, values = _torture()
-    torture = build_workbook(computation_stub(), result_nodes=[], extra_sheets=[("T", cells)])
+    torture = build_workbook(computation_stub(), models=[], extra_sheets=[("T", cells)])
     torture.save(tmp / "torture.xlsx")
     sheets = recalculate(*(tmp / n for n in ("pair.xlsx", "strip.xlsx", "changed.xlsx",
                                              "torture.xlsx")))
@@ -106,16 +106,16 @@ def test_every_computed_cell_of_the_strip_matches_float64(recalculated):
 def test_result_sheet(recalculated):
     pair, book = recalculated["pair"], recalculated["book"]
     ws = book.book["Result"]
-    assert [ws[f"A{i}"].value for i in range(1, 6)] == ["omega", "phi", "kappa", "by/bx",
-                                                        "bz/bx"]
-    assert all(str(ws[f"B{i}"].value).startswith("=") for i in range(1, 6))
+    assert [c.value for c in ws[1]] == ["model", "omega", "phi", "kappa", "by/bx", "bz/bx"]
+    assert ws["A2"].value == 1 and ws["A3"].value is None
+    assert all(str(c.value).startswith("=") for c in ws[2][1:])
     # against an independent float64 run with the same number of approximations
     k = int(recalculated["computation"].result.iterations)
     result = orient_pair(pair.x, pair.y, pair.x_star, pair.y_star, pair.f, method="mountain",
                          roles=pair.roles, tolerance=-1.0, max_iterations=k)
     sheets = recalculated["sheets"]["pair.xlsx"]
-    for i, value in enumerate(result.elements.stack(), start=1):
-        assert close(float(cell_of(sheets, "Result", f"B{i}")), value)
+    for column, value in zip("BCDEF", result.elements.stack()):
+        assert close(float(cell_of(sheets, "Result", f"{column}2")), value)
 
 
 def test_the_sheet_follows_a_changed_reading(recalculated):
@@ -129,10 +129,10 @@ def test_the_sheet_follows_a_changed_reading(recalculated):
                          roles=pair.roles, tolerance=-1.0, max_iterations=k)
     original = recalculated["sheets"]["pair.xlsx"]
     changed = recalculated["sheets"]["changed.xlsx"]
-    for i, value in enumerate(result.elements.stack(), start=1):
-        got = float(cell_of(changed, "Result", f"B{i}"))
+    for column, value in zip("BCDEF", result.elements.stack()):
+        got = float(cell_of(changed, "Result", f"{column}2"))
         assert close(got, value)
-        assert got != float(cell_of(original, "Result", f"B{i}"))
+        assert got != float(cell_of(original, "Result", f"{column}2"))
 
 
 def test_readings_are_values_and_computed_cells_formulas(recalculated):

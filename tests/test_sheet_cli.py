@@ -57,10 +57,11 @@ def test_csv_and_xlsx_written(pair_file, tmp_path):
     assert list(readings.columns) == ["point", "role", "x", "y", "x*", "y*"]
     assert len(readings) == len(pair.points)
     wb = load_workbook(book)
-    assert wb.sheetnames[0] == "Readings" and wb.sheetnames[-1] == "Result"
-    assert [wb["Result"][f"A{i}"].value for i in range(1, 6)] == ["omega", "phi", "kappa",
-                                                                  "by/bx", "bz/bx"]
-    assert str(wb["Result"]["B1"].value).startswith("=")
+    assert wb.sheetnames[0] == "Readings" and wb.sheetnames[-2:] == ["Result", "Tables"]
+    assert [c.value for c in wb["Result"][1]] == ["model", "omega", "phi", "kappa", "by/bx",
+                                                  "bz/bx"]
+    assert str(wb["Result"]["B2"].value).startswith("=")
+    assert "Tables" in wb.sheetnames            # --desk: the desk spreadsheet
 
 
 def test_worked_example_workbook(tmp_path):

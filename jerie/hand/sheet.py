@@ -10,14 +10,24 @@ computed cell, the formula of the paper as the code evaluates it, in the same or
 operations (explicit parentheses), referring to the cells it depends on: a student who
 changes a reading in LibreOffice or Excel sees every form follow.
 
+In float64 (:class:`Formulas`) the formulas are the paper's with spreadsheet functions (COS,
+TAN, ATAN2 ...). The desk spreadsheet (:class:`DeskFormulas`, ``jerie sheet --desk
+--xlsx``) is the desk calculator's computation: every written quantity is
+``ROUND(formula, digits)`` with the decimals of its form, every operation that the
+machine's ten digits could not hold is rounded to them, and sin, cos, tan, sec are looked
+up in the sheet ``Tables`` (the desk calculator's five-place tables) by ``INDEX``/``MATCH``
+with its linear interpolation, so that LibreOffice recomputes the desk computation digit
+for digit.
+
 Layout: one sheet per form (``Readings`` holds the readings and constants as values), row 1
 the form's title; the constants of the form (quantity, value) from row 3; the rows of the
-points below them. The sheet ``Result`` has in A1:A5 the labels ``omega``, ``phi``,
-``kappa``, ``by/bx``, ``bz/bx`` and in B1:B5 the formulas of the final elements.
+points below them. The sheet ``Result`` has the header ``model, omega, phi, kappa, by/bx,
+bz/bx`` and a row per model in strip order, the final elements (radians, ratios) as
+formulas referring to their cells.
 
 :func:`recalculate` has LibreOffice (headless, a fresh profile) compute the workbook and
-reads every sheet back from CSV, for the test that compares every computed cell with the
-Python float64 values.
+reads every sheet back from CSV, for the tests that compare every computed cell with the
+Python float64 values and with the desk calculator's figures.
 """
 
 from __future__ import annotations
