@@ -52,9 +52,17 @@ def is_zero(expr):
 
 
 def equal(a, b):
-    """True if ``a - b`` vanishes identically; ``a``, ``b`` may be matrices or tuples."""
-    if isinstance(a, (tuple, list)) or isinstance(a, sp.MatrixBase):
-        return all(is_zero(u - v) for u, v in zip(sp.Matrix(a), sp.Matrix(b)))
+    """True if ``a - b`` vanishes identically; ``a``, ``b`` may be matrices or tuples, which
+    are equal only if they have the same shape and every entry is equal (a matrix is never
+    equal to a scalar)."""
+    sequences = [isinstance(x, (tuple, list)) or isinstance(x, sp.MatrixBase) for x in (a, b)]
+    if any(sequences):
+        if not all(sequences):
+            return False
+        a, b = sp.Matrix(a), sp.Matrix(b)
+        if a.shape != b.shape:
+            return False
+        return all(is_zero(u - v) for u, v in zip(a, b))
     return is_zero(a - b)
 
 

@@ -4,7 +4,7 @@ import pytest
 import sympy as sp
 
 from derivations import projection as pj
-from derivations.algebra import is_zero
+from derivations.algebra import equal, is_zero
 from derivations.printed import PRINTED
 from derivations.symbols import X, Y, Z, bx, by, bz, f, kappa, omega, phi, x3, x4, x5, y3, y4, y5
 from independent import rx, ry, rz
@@ -15,6 +15,19 @@ def test_is_zero_decides_both_ways():
     assert is_zero(sp.sin(a) ** 2 + sp.cos(a) ** 2 - 1)
     assert is_zero(sp.tan(a) - sp.sin(a) * sp.sec(a))
     assert not is_zero(sp.sin(a) - sp.tan(a))
+
+
+def test_equal_compares_shapes_strictly():
+    """Sequences are equal only entry for entry and of the same shape: a shorter list is not
+    equal to a longer one (zip would stop at the shorter), nor a matrix to a scalar."""
+    t = sp.Symbol("t")
+    assert equal((sp.sin(t) ** 2 + sp.cos(t) ** 2, t), [1, t])
+    assert equal(sp.Matrix([[1, t]]), sp.Matrix([[1, t]]))
+    assert not equal((1, t), (1, t, 0))
+    assert not equal([1, t, 5], [1, t])
+    assert not equal(sp.Matrix([1, t]), sp.Matrix([[1, t]]))        # column against row
+    assert not equal((1,), 1) and not equal(1, [1])
+    assert not equal((1, t), (1, 2 * t))
 
 
 def test_rotation_matrix_is_a_rotation():

@@ -1,8 +1,11 @@
 """A reader who greps for an equation number finds its code, its derivation and its test.
 
 For every numbered formula of the paper, (1) to (21) with the parts (18a) to (18e), the
-literal "(N)" appears in the numeric module (jerie/), in the derivations (derivations/) and
-in a test (tests/test_*.py other than this one).
+reference "(N)" appears, as the docstrings write it, in the numeric module (jerie/), in the
+derivations (derivations/) and in a test (tests/test_*.py other than this one). A
+reference is "(N)" not preceded by a letter, digit, underscore, "^", "{", "[" or ")":
+"(8) x(5) = x* cos(kappa)", "eqs (8)-(13)", "((21))" refer to equations, while "x(1)",
+"y(5)" (the reductions), "x^{(1)}" (LaTeX) and "range(3)" do not.
 """
 
 import re
@@ -20,9 +23,41 @@ PLACES = {
 TEXT = {kind: {p: p.read_text() for p in paths} for kind, paths in PLACES.items()}
 
 
+def reference(number):
+    """The pattern of a reference to equation ``number`` (see the module docstring)."""
+    return re.compile(rf"(?<![\w^{{\[)])\({re.escape(number)}\)")
+
+
+def mentioning(number, texts):
+    """The files among ``texts`` ({path: text}) that refer to equation ``number``."""
+    pattern = reference(number)
+    return [p for p, text in texts.items() if pattern.search(text)]
+
+
 @pytest.mark.parametrize("number", NUMBERS)
 @pytest.mark.parametrize("kind", list(PLACES))
 def test_equation_number_is_found(number, kind):
-    pattern = re.compile(rf"\({re.escape(number)}\)")
-    found = [p for p, text in TEXT[kind].items() if pattern.search(text)]
+    found = mentioning(number, TEXT[kind])
     assert found, f"no {kind} file mentions ({number})"
+
+
+def test_references_not_function_calls():
+    texts = {"a": "(8) x(5) = x* cos(kappa) + y* sin(kappa)", "b": 'count="(12) x(1)"',
+             "c": "eqs (8)-(13), the parts (18a) to (18e)", "d": "as printed ((21))",
+             "e": "x(1), y(1), x^{(3)}, range(3), a[(4)], f(x)(6)"}
+    assert mentioning("8", texts) == ["a", "c"]
+    assert mentioning("12", texts) == ["b"] and mentioning("13", texts) == ["c"]
+    assert mentioning("18a", texts) == ["c"] and mentioning("21", texts) == ["d"]
+    for number in ("1", "3", "4", "5", "6"):
+        assert mentioning(number, texts) == [], number
+
+
+def test_a_missing_equation_is_noticed():
+    """The probe: with every reference to (1) taken out of the code, only the reductions
+    x(1), y(1) remain, and the check finds no code for (1) (the old pattern, a bare "(1)",
+    still found it in x(1))."""
+    pattern = reference("1")
+    probed = {p: pattern.sub("", text) for p, text in TEXT["code"].items()}
+    assert any("x(1)" in text for text in probed.values())
+    assert mentioning("1", probed) == []
+    assert [p for p, text in probed.items() if "(1)" in text]      # what the old test saw
