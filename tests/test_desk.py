@@ -207,12 +207,17 @@ def test_finer_desk_converges_to_float64():
     assert f["|difference|"].max() < c["|difference|"].max() / 10
 
 
-def test_desk_run_of_the_worked_strip_within_the_derived_bound():
+@pytest.fixture(scope="module")
+def worked_strip_comparison():
     from jerie.hand.bound import compare_strip
     from jerie.hand.example import worked_strip
 
     _, observations, control = worked_strip()
-    comparison = compare_strip(observations, 152.0, control)
+    return compare_strip(observations, 152.0, control)
+
+
+def test_desk_run_of_the_worked_strip_within_the_derived_bound(worked_strip_comparison):
+    comparison = worked_strip_comparison
     table = comparison.table
     assert comparison.within, table[table["|difference|"] > table["bound"]]
     assert comparison.bound.quantities > 1000
@@ -230,3 +235,46 @@ def test_desk_pairs_within_the_bound(seed, relief, method):
                               method=method)
     table = comparison.table
     assert comparison.within, table[table["|difference|"] > table["bound"]]
+
+
+# --- the bound is not loose ------------------------------------------------------------------
+
+def test_the_bound_is_not_loose(worked_strip_comparison):
+    """The other side: the worst case is a sum of every rounding at its bound, which no
+    quantity reaches, but the largest difference comes within a factor of ten of its
+    bound, and the rms (each rounding uniform within its bound) is the size of the
+    differences: their rms in units of it lies between 0.5 and 2 (0.79 measured)."""
+    table = worked_strip_comparison.table
+    ratio = table["|difference|"] / table["bound"]
+    assert ratio.max() > 0.1
+    in_rms = table["|difference|"] / table["rms"]
+    assert 0.5 < float(np.sqrt((in_rms ** 2).mean())) < 2
+    assert (in_rms > 1).sum() > len(table) / 20        # not every difference far inside
+
+
+def test_a_wrong_bound_fails():
+    """The bound of a finer desk calculator (seven-place tables, more digits and decimals)
+    set against the differences of the ordinary desk run: the check must fail, so the
+    check of the right bound says something."""
+    from jerie.hand.bound import compare_pair
+    from jerie.hand.desk import DEFAULT_DECIMALS
+    from jerie.pair import orient_pair
+
+    pair = worked_pair()
+    desk = DeskCalculator()
+    right = compare_pair(pair.x, pair.y, pair.x_star, pair.y_star, pair.f, pair.roles,
+                         desk=desk)
+    assert right.within
+    with desk:
+        readings = [arith.asarray(np.asarray(a, dtype=float), n) for a, n in
+                    zip((pair.x, pair.y, pair.x_star, pair.y_star), ("x", "y", "x*", "y*"))]
+        result = orient_pair(*readings, arith.asarray(float(pair.f), "f"), method="mountain",
+                             roles=pair.roles, tolerance=desk.default_tolerance)
+    finer = DeskCalculator(digits=14, table_places=7, angle_decimals=2,
+                           decimals={k: v + 2 for k, v in DEFAULT_DECIMALS.items()})
+    wrong = compare_pair(pair.x, pair.y, pair.x_star, pair.y_star, pair.f, pair.roles,
+                         desk=finer, tolerance=float(desk.default_tolerance),
+                         desk_result=result)
+    assert not wrong.within
+    table = wrong.table
+    assert (table["|difference|"] > table["bound"]).sum() > len(table) / 2
