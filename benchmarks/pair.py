@@ -1,4 +1,4 @@
-"""Benchmark of the dependent-pair orientation (issue: per-pair speed and batched throughput).
+"""Benchmark of the dependent-pair orientation: per-pair speed and batched throughput.
 
 Prints, measured in the same run on the same noise-free synthetic pairs (six points, 20 %
 relief):

@@ -1,4 +1,4 @@
-"""Benchmark of the studies (issue 8): batched orientation against one pair at a time.
+"""Benchmark of the studies: batched orientation against one pair at a time.
 
 Prints, measured in the same run on the same noisy synthetic pairs (the six points of
 section 4 scattered up to 10 mm, ten more points, 20 % relief, 5 micrometres noise):
@@ -18,7 +18,7 @@ section 4 scattered up to 10 mm, ten more points, 20 % relief, 5 micrometres noi
    without the prefix shortcut (one batched run of 1,000 fresh strips per length
    n = 2..30), unless ``--quick``.
 
-Target (issue 8): the full strip-accuracy study in under 2 minutes on the 2-core machine.
+Target: the full strip-accuracy study in under 2 minutes on the 2-core machine.
 Run: ``.venv/bin/python benchmarks/studies.py [--quick]``.
 """
 

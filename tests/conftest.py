@@ -9,7 +9,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 BUILD_SCRIPT = ROOT / "tools" / "build_handouts.py"
-BUILD_TIMEOUT = 900  # seconds; the issue asks for the whole build in under 3 minutes
+BUILD_TIMEOUT = 900  # seconds; the project's target is the whole build in under 3 minutes
 
 
 def run_jerie(*args, cwd=None, input=None):

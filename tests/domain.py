@@ -1,4 +1,4 @@
-"""The domain the exactness and property tests cover (issue 7), defined once.
+"""The domain the exactness and property tests cover, defined once.
 
 Elements up to 0.1 rad, by/bx and bz/bx up to 0.1; relief up to 30 % of the flying height
 (depths within +-15 % of it); points anywhere on a 230 mm format; aerial principal distances

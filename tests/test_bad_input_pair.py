@@ -1,4 +1,4 @@
-"""Bad input to ``jerie pair`` (issue 7): each fault of a real file gets one line on stderr,
+"""Bad input to ``jerie pair``: each fault of a real file gets one line on stderr,
 ``jerie: FILE:LINE: what is wrong`` (or ``jerie: FILE: ...``), exit status 2 and nothing on
 stdout; the Python readers raise the project's error with the same message. What a real
 file may hold and is accepted (byte-order mark, Windows line endings, blank and comment

@@ -1,4 +1,4 @@
-"""Bad input to ``jerie sheet FILE.csv --focal F`` (issue 7): the pair format, read by the
+"""Bad input to ``jerie sheet FILE.csv --focal F``: the pair format, read by the
 same reader as ``jerie pair``; one line on stderr, exit status 2, nothing on stdout; an
 approximation that does not converge exits with 3 and gives the largest y-parallaxes of
 the last approximations. The sheet runs the six-point methods (mountain, flat), in float64

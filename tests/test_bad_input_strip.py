@@ -1,4 +1,4 @@
-"""Bad input to ``jerie strip PHOTOS.csv --control CONTROL.csv`` (issue 7): one line on
+"""Bad input to ``jerie strip PHOTOS.csv --control CONTROL.csv``: one line on
 stderr, ``jerie: FILE:LINE: what is wrong`` (or ``jerie: FILE: ...``), exit status 2,
 nothing on stdout; a model that does not converge exits with 3 and names the model. The
 readers raise the project's error with the same message. What a real file may hold and is

@@ -1,10 +1,10 @@
-"""Determinism (issue 7): executing a notebook twice gives identical text outputs.
+"""Determinism: executing a notebook twice gives identical text outputs.
 
 Each notebook of a representative subset is executed twice, each time in a fresh kernel
 the way the handout build runs it (``tools/build_handouts.py``), the two with different
 string-hash seeds (PYTHONHASHSEED 0 and 1: set and dict orders of strings differ between
 them); every text output (streams, text/plain, text/html, text/latex, errors) must be the
-same. Aside, as the issue allows: timings and memory addresses in reprs. (The element ids
+same. Aside, as the project allows: timings and memory addresses in reprs. (The element ids
 of the HTML tables are counted by :func:`classroom.display.show_table`, not random as pandas'
 Styler makes them, so they must agree too.)
 

@@ -1,4 +1,4 @@
-"""Exactness (issue 7): the float64 code against an independent 50-digit mpmath reference.
+"""Exactness: the float64 code against an independent 50-digit mpmath reference.
 
 The reference (tests/mpmath_reference.py) is written from the printed formulas in plain
 mpmath; it does not call the float64 code. First it is checked on its own terms (the chain

@@ -1,4 +1,4 @@
-"""Fuzzing the CSV readers (issue 7): any byte string gives either a parsed table or the
+"""Fuzzing the CSV readers: any byte string gives either a parsed table or the
 project's error (:class:`jerie.errors.InputError`, a one-line message naming the file),
 never another exception. Random bytes, then CSV-like text with random headers (known,
 misspelled and unknown columns), fields (numbers, words, NaN, quotes, commas, blanks) and

@@ -1,4 +1,4 @@
-"""Property-based tests (issue 7) over the domain of tests/test_exactness.py: elements up to
+"""Property-based tests over the domain of tests/test_exactness.py: elements up to
 0.1 rad (by/bx, bz/bx up to 0.1), relief up to 30 % of the flying height (depths within
 +-15 %), points anywhere on a 230 mm format, aerial principal distances 88 to 305 mm.
 

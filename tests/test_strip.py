@@ -17,7 +17,7 @@ from jerie.strip import form_strip
 from jerie.synthetic_strip import synthetic_strip
 from classroom.numeric import similarity_fit
 
-TOLERANCE_MM = 1e-10            # the orientations' tolerance (the issue's)
+TOLERANCE_MM = 1e-10            # the orientations' tolerance (the strip tests')
 
 
 def vertical_fit(source, target):

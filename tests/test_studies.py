@@ -1,4 +1,4 @@
-"""Studies 1-4 (issue 8): each runs at a small size with the right structure, and the parts
+"""Studies 1-4: each runs at a small size with the right structure, and the parts
 that theory or a plain loop can check are checked against it."""
 
 import numpy as np

@@ -1,4 +1,4 @@
-"""Studies of the paper's claims, a modern cross-check, and accuracy along a strip (issue 8).
+"""Studies of the paper's claims, a modern cross-check, and accuracy along a strip.
 
 One module per study, each a function vectorized over a batch of models (the batched
 :func:`jerie.pair.orient_pair`), seeded, returning pandas DataFrames, with a plotting helper
