@@ -103,7 +103,8 @@ def main(argv=None):
         i = list(args.sizes).index(1000)
         ok = seconds[i] < TARGET_SECONDS and memory[i] < TARGET_BYTES
         print(f"Target: 1,000 points under {TARGET_SECONDS:.0f} s and 1 GiB: measured "
-              f"{seconds[i]:.1f} s ({cpu[i]:.1f} s of processor), {memory[i] / 2**20:.0f} MiB: "
+              f"{seconds[i]:.1f} s ({cpu[i]:.1f} s of processor), "
+              f"{memory[i] / 2**20:.0f} MiB: "
               f"{'met' if ok else 'NOT met'}")
 
 

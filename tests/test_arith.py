@@ -89,7 +89,8 @@ def test_the_arithmetics_answer_what_they_own():
             assert entered is a and arith.current() is a
         assert arith.current() is arith.FLOAT64
     desk = DeskCalculator()
-    assert desk.form_digits("coordinate") == 3 and arith.FLOAT64.form_digits("coordinate") is None
+    assert desk.form_digits("coordinate") == 3
+    assert arith.FLOAT64.form_digits("coordinate") is None
     assert Recorder(desk).form_digits("angle") == desk.form_digits("angle") == 0
 
 

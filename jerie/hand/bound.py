@@ -22,7 +22,7 @@ import pandas as pd
 import scipy.sparse
 
 from .. import arith
-from .desk import FUNCTIONS, DeskCalculator, gauss_elimination
+from .desk import DeskCalculator, gauss_elimination
 from .forms import ELEMENT_NAMES, READINGS
 from ..parallax import ELEMENTS
 
@@ -337,9 +337,11 @@ class _Probe(arith.Float64):
             self._kept_matrix = _csr(rows, self.count)
         kept = self._kept_matrix
         for start in range(0, len(flat), chunk):
-            part = [e if isinstance(e, Effects) else Effects(0.0) for e in flat[start:start + chunk]]
+            part = [e if isinstance(e, Effects) else Effects(0.0)
+                    for e in flat[start:start + chunk]]
             direct = _csr([(e.i[e.i >= 0], e.d[e.i >= 0]) for e in part], self.count)
-            via = _csr([(-e.i[e.i < 0] - 1, e.d[e.i < 0]) for e in part], max(len(self.kept), 1))
+            via = _csr([(-e.i[e.i < 0] - 1, e.d[e.i < 0]) for e in part],
+                       max(len(self.kept), 1))
             total = (direct + via @ kept) if len(self.kept) else direct
             worst[start:start + len(part)] = np.asarray(abs(total).sum(axis=1)).ravel()
             rms[start:start + len(part)] = np.sqrt(

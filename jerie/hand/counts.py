@@ -50,6 +50,7 @@ import pandas as pd
 
 from .. import arith
 from .desk import DeskCalculator
+from .forms import READINGS
 from ..pair import remaining_parallaxes
 
 OPERATIONS = ("multiplications", "divisions", "additions", "look-ups", "written")
@@ -365,7 +366,7 @@ def model_counts(x, y, x_star, y_star, f, roles, method="mountain", desk=None,
 
     def approximation():
         xs = [arith.asarray(np.asarray(a, dtype=float)[roles], name)
-              for a, name in zip((x, y, x_star, y_star), ("x", "y", "x*", "y*"))]
+              for a, name in zip((x, y, x_star, y_star), READINGS)]
         F = arith.asarray(float(f), "f")
         tol = desk.number(desk.default_tolerance if tolerance is None else tolerance)
         return orient_pair(*xs, F, method=method, roles=np.arange(6), tolerance=tol,
@@ -382,7 +383,7 @@ def model_counts(x, y, x_star, y_star, f, roles, method="mountain", desk=None,
         if len(others) == 0:
             return None
         xs = [arith.asarray(np.asarray(a, dtype=float)[others], name)
-              for a, name in zip((x, x_star, y_star), ("x", "x*", "y*"))]
+              for a, name in zip((x, x_star, y_star), READINGS[:1] + READINGS[2:])]
         e = result.elements
         return reduce(xs[1], xs[2], xs[0], e.omega, e.phi, e.kappa, e.by_bx, e.bz_bx, F)
 

@@ -54,6 +54,9 @@ ELEMENT_NAMES = {"omega": "ω", "phi": "φ", "kappa": "κ", "by_bx": "by/bx", "b
 READINGS = ("x", "y", "x*", "y*")
 """The names of the readings of a dependent pair."""
 
+ANGLE_NAMES = {ELEMENT_NAMES[e] for e in ("omega", "phi", "kappa")}
+"""The printed names of the three angles among :data:`ELEMENT_NAMES`."""
+
 _PARALLAXES = arith.step_of(remaining_parallaxes)      # the last step of a reduction
 
 
@@ -627,7 +630,6 @@ DISPLAY_DECIMALS = arith.SHOWN_DECIMALS
 elements in radians); :func:`classroom.display.show_form` adds ``extra`` decimals to see
 beyond them."""
 
-_ANGLES = {ELEMENT_NAMES[e] for e in ("omega", "phi", "kappa")}
 
 
 def display_value(value, kind, arithmetic=None, extra=3):
@@ -649,8 +651,9 @@ def display_frame(form, frame, arithmetic=None, extra=3):
     out = frame.copy()
     if form.group == "elements":
         for column in out.columns:
-            out[column] = [display_value(v, "angle" if i in _ANGLES else "ratio", arithmetic,
-                                         extra) for i, v in zip(out.index, out[column])]
+            out[column] = [display_value(v, "angle" if i in ANGLE_NAMES else "ratio",
+                                         arithmetic, extra)
+                           for i, v in zip(out.index, out[column])]
         return out
     if "quantity" in out.columns and "value" in out.columns:
         out["value"] = [display_value(v, form.kinds.get(q, ""), arithmetic, extra)

@@ -49,6 +49,7 @@ import numpy as np
 from .. import arith
 from ..parallax import ELEMENTS
 from .desk import gauss_elimination
+from .forms import ANGLE_NAMES
 
 # --- the formula arithmetic ---------------------------------------------------------------
 
@@ -480,7 +481,8 @@ class DeskFormulas(arith.Arithmetic):
         h = desk.interval
         i = int(t.value // h)
         if i >= len(table) - 1 or table[i + 1] is None:
-            raise GeometryError(f"{function} of {angle.value} rad lies beyond the printed table")
+            raise GeometryError(f"{function} of {angle.value} rad lies beyond the printed "
+                                f"table")
         rows = len(table)
         position = DeskNode(Decimal(i + 1), "MATCH", (t, self._range("argument", rows), None))
         start = DeskNode(i * h, "INDEX", (self._range("argument", rows), position, 0))
@@ -735,7 +737,7 @@ def _cells_of_form(form):
             for j, value in enumerate(values, start=2):
                 kind = form.kinds.get(body.columns[j - 2])
                 if form.group == "elements":
-                    kind = "angle" if name in ("ω", "φ", "κ") else "ratio"
+                    kind = "angle" if name in ANGLE_NAMES else "ratio"
                 cells.append((row, j, value, kind))
     return cells
 

@@ -10,7 +10,7 @@ from tqdm import tqdm
 
 MEASURING_PRECISION_MM = 0.005
 """The standard deviation of a picture-coordinate reading assumed by the studies: 5
-micrometres, a good stereocomparator of the 1950s (the project's studies assume 3-5 micrometres)."""
+micrometres, a good stereocomparator of the 1950s (the studies assume 3-5 micrometres)."""
 
 
 def progress_bar(iterable=None, total=None, desc=None, progress=None, unit="step"):
