@@ -16,11 +16,12 @@ from jerie.hand.bound import _Probe
 from jerie.hand.counts import CountingDesk
 from jerie.hand.desk import DeskCalculator
 from jerie.hand.forms import Recorder
-from jerie.hand.sheet import Formulas
+from jerie.hand.sheet import DeskFormulas, Formulas
 
 ROOT = Path(__file__).resolve().parent.parent
 
-IMPLEMENTATIONS = [arith.Float64, DeskCalculator, CountingDesk, Recorder, _Probe, Formulas]
+IMPLEMENTATIONS = [arith.Float64, DeskCalculator, CountingDesk, Recorder, _Probe, Formulas,
+                   DeskFormulas]
 
 OPERATIONS = ("written", "asarray", "cos", "sin", "tan", "sec", "arctan2", "arcsin", "sqrt",
               "solve")
@@ -78,6 +79,7 @@ def _instances():
     yield Recorder(DeskCalculator())
     yield _Probe(DeskCalculator())
     yield Formulas()
+    yield DeskFormulas(DeskCalculator())
 
 
 def test_the_arithmetics_answer_what_they_own():
