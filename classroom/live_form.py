@@ -188,6 +188,16 @@ def parallax_frame(data, roles, computation) -> pd.DataFrame:
                          "p (µm)": p * 1000})
 
 
+def state_table(runs) -> pd.DataFrame:
+    """The remaining y-parallaxes of several runs side by side: a row per point, its role,
+    p (um) per run. ``runs`` maps a label to a :class:`LiveForm` (its state on screen)."""
+    frames = [parallax_frame(form.data, form.roles, form.computation) for form in runs.values()]
+    table = frames[0][["point", "role"]].copy()
+    for label, frame in zip(runs, frames):
+        table[f"p, {label} (µm)"] = frame["p (µm)"].to_numpy()
+    return table
+
+
 def history_frame(computation) -> pd.DataFrame:
     """The history of the approximation: a row per approximation (0: the elements zero),
     the elements it used (rad; ratios) and the largest remaining |p| they leave (µm)."""

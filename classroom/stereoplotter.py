@@ -282,10 +282,12 @@ def elements_title(elements) -> str:
     return ", ".join(parts).replace("-", "−") if parts else "all elements zero"
 
 
-def field_figure(pair, elements, title=None):
-    """One field (:func:`draw_field`) as a pyplot figure, for a notebook's static page."""
+def field_figure(pair, elements=None, title=None):
+    """One field (:func:`draw_field`) as a pyplot figure, for a notebook's static page;
+    ``elements`` set on the instrument (default: all zero)."""
     import matplotlib.pyplot as plt
 
+    elements = Elements.zeros() if elements is None else elements
     fig, ax = plt.subplots(figsize=(6.4, 5.0))
     draw_field(ax, pair, elements, title=title or elements_title(elements))
     fig.tight_layout()
