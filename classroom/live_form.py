@@ -239,15 +239,16 @@ def parallaxes_html(data, roles, computation, approximations) -> str:
     (beside ``jerie-point``, the point's name) for the tests that read the page."""
     frame = parallax_frame(data, roles, computation)
     if approximations == 0:
-        caption = "y-parallaxes of the first approximation (14), p = y* − y (µm)"
+        caption = ("y-parallaxes of the first approximation (14), <i>p</i> = <i>y</i>* − "
+                   "<i>y</i> (µm)")
     else:
-        caption = (f"Remaining y-parallaxes (14), p = y(1) − y, after approximation "
-                   f"{approximations} (µm)")
+        caption = (f"Remaining y-parallaxes (14), <i>p</i> = <i>y</i><sup>(1)</sup> − "
+                   f"<i>y</i>, after approximation {approximations} (µm)")
     rows = "".join(
         f'<tr><td class="jerie-point">{html.escape(point)}</td><td>{role}</td>'
         f'<td class="jerie-p">{micrometres(p / 1000)}</td></tr>'
         for point, role, p in frame.itertuples(index=False, name=None))
-    return (f'<table class="jerie-parallaxes"><caption>{caption}</caption><thead><tr>'
+    return (f'<h4>{caption}</h4><table class="jerie-parallaxes"><thead><tr>'
             f"<th>point</th><th>role</th><th>p (µm)</th></tr></thead><tbody>{rows}"
             f"</tbody></table>")
 
@@ -255,12 +256,13 @@ def parallaxes_html(data, roles, computation, approximations) -> str:
 def elements_html(computation, desk=None) -> str:
     """The elements of the last approximation, as written (desk: angles in its unit)."""
     elements = computation.result.elements
+    shown = [html.escape(display_value(v, ELEMENT_KIND[name], desk)).replace("-", "−")
+             for name, v in zip(ELEMENTS, elements)]
     rows = "".join(
-        f'<tr><th>{ELEMENT_HTML[name]}</th><td class="jerie-element-{name}">'
-        f"{html.escape(display_value(value, ELEMENT_KIND[name], desk))}</td>"
+        f'<tr><th>{ELEMENT_HTML[name]}</th><td class="jerie-element-{name}">{text}</td>'
         f"<td>{'rad' if ELEMENT_KIND[name] == 'angle' and desk is None else ''}</td></tr>"
-        for name, value in zip(ELEMENTS, elements))
-    return (f'<table class="jerie-elements"><caption>Elements of the new picture</caption>'
+        for name, text in zip(ELEMENTS, shown))
+    return (f'<h4>Elements of the new picture</h4><table class="jerie-elements">'
             f"<tbody>{rows}</tbody></table>")
 
 
@@ -350,10 +352,10 @@ class LiveForm:
 
         self.arithmetic = widgets.ToggleButtons(
             options=[(label, key) for key, label in ARITHMETICS.items()], value=arithmetic,
-            description="arithmetic", style={"button_width": "9em"})
+            description="arithmetic", style={"button_width": "11em"})
         self.method = widgets.ToggleButtons(
             options=[(label, key) for key, label in METHODS.items()], value=method,
-            description="approximation", style={"button_width": "14em"})
+            description="approximation", style={"button_width": "17em"})
         self.arithmetic.observe(self._changed, names="value")
         self.method.observe(self._changed, names="value")
         self.next_button = widgets.Button(description="next approximation",
@@ -379,13 +381,14 @@ class LiveForm:
         self._pages = []
 
         left = widgets.VBox([
-            widgets.HTML(f"<h4>Readings (mm), f = {self.f:g} mm: the corrected x, y of the "
-                         f"preceding picture, the measured x*, y* of the new one</h4>"),
+            widgets.HTML(f"<h4>Readings (mm), <i>f</i> = {self.f:g} mm: the corrected "
+                         f"<i>x</i>, <i>y</i> of the preceding picture, the measured "
+                         f"<i>x</i>*, <i>y</i>* of the new one</h4>"),
             self.grid, self.message,
             widgets.HBox([self.next_button, self.run_button, self.reset_button]),
             self.arithmetic, self.method, self.status])
         right = widgets.VBox([self.parallax_view, self.elements_view],
-                             layout=widgets.Layout(margin="0 0 0 16px"))
+                             layout=widgets.Layout(margin="0 0 0 16px", min_width="22em"))
         self.widget = widgets.VBox([
             widgets.HTML(STYLE), widgets.HBox([left, right]), self.history_view,
             widgets.HTML("<h4>The computing forms, in the order of filling in</h4>"),

@@ -390,7 +390,8 @@ class Stereoplotter:
         self.reset_button = widgets.Button(description="all elements zero")
         self.reset_button.on_click(self.zero)
         self.six_view = widgets.HTML("")
-        self.image = widgets.Image(format="png", layout=widgets.Layout(width="576px"))
+        self.image = widgets.Image(format="png", layout=widgets.Layout(
+            width="576px", height="450px", align_self="flex-start"))   # 6.4 x 5 in at 90 dpi
         self.figure = Figure(figsize=(6.4, 5.0))
         self.axes = self.figure.add_subplot()
         self._colorbar_axes = None
