@@ -131,7 +131,9 @@ class GridFile(os.PathLike):
 def orient_readings(path, f, method="mountain", desk=None, max_iterations=MAX_ITERATIONS):
     """Read a ``jerie pair`` file and fill in its computing forms, as ``jerie sheet FILE.csv
     --focal F --method METHOD [--desk]`` does: the same readers, the same roles, the same
-    messages.
+    messages. With ``max_iterations`` 0 (the y-parallaxes only) the first approximation is
+    made all the same and put aside: it checks the geometry of the six points, so that a
+    zero base is refused before any approximation, as on the command line.
 
     Returns (:class:`jerie.io.PairInput`, roles, :class:`jerie.hand.forms.Computation`).
 
@@ -155,6 +157,9 @@ def orient_readings(path, f, method="mountain", desk=None, max_iterations=MAX_IT
         raise in_file(error, data) from None
     roles = np.asarray(roles)
     try:
+        if max_iterations == 0:     # the geometry is checked by the first approximation
+            pair_forms(data.x, data.y, data.x_star, data.y_star, f, roles,
+                       points=data.points, method=method, arithmetic=desk, max_iterations=1)
         computation = pair_forms(data.x, data.y, data.x_star, data.y_star, f, roles,
                                  points=data.points, method=method, arithmetic=desk,
                                  max_iterations=max_iterations)

@@ -1,0 +1,272 @@
+"""The live computing form of notebook 12 (classroom.live_form), driven from Python: setting
+the widgets' values changes what it computes exactly as jerie computes it (direct calls of
+jerie.pair.orient_pair, jerie.hand.forms.pair_forms), and a bad entry gives the command
+line's message (`jerie sheet grid --focal 152`, run here) and keeps the state on screen."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from jerie.cli import main
+from jerie.hand.desk import DeskCalculator
+from jerie.hand.example import F, worked_strip
+from jerie.hand.forms import pair_forms
+from jerie.io import read_pair
+from jerie.pair import orient_pair
+from jerie.points import assign_roles
+from jerie.synthetic import synthetic_pair
+
+from classroom.live_form import (LiveForm, convergence_figure, csv_text, example_table,
+                                 history_frame, micrometres, state_table)
+
+
+@pytest.fixture(scope="module")
+def pair():
+    """The first model of the worked example, read from the strip's observations here."""
+    _, observations, _ = worked_strip()
+    left = observations[observations["photo"] == "101"].set_index("point")
+    right = observations[observations["photo"] == "102"].set_index("point")
+    points = [p for p in left.index if p in right.index]
+    x, y = left.loc[points, "x"].to_numpy(), left.loc[points, "y"].to_numpy()
+    xs, ys = right.loc[points, "x"].to_numpy(), right.loc[points, "y"].to_numpy()
+    return {"x": x, "y": y, "xs": xs, "ys": ys, "roles": assign_roles(x, y, xs, ys),
+            "points": points}
+
+
+@pytest.fixture
+def form():
+    return LiveForm.example()
+
+
+def jerie(pair, ys=None, **options):
+    """orient_pair of the pair by (18), as the command line runs it."""
+    return orient_pair(pair["x"], pair["y"], pair["xs"], pair["ys"] if ys is None else ys,
+                       F, method=options.pop("method", "mountain"), roles=pair["roles"],
+                       **options)
+
+
+def shown(form):
+    """The remaining y-parallaxes the form shows: {point: text}."""
+    html = form.parallax_view.value
+    points = re.findall(r'<td class="jerie-point">([^<]*)</td>', html)
+    values = re.findall(r'<td class="jerie-p">([^<]*)</td>', html)
+    return dict(zip(points, values))
+
+
+def same_result(result, expected):
+    assert np.array_equal(np.asarray(result.parallaxes, dtype=float), expected.parallaxes)
+    for got, want in zip(result.elements, expected.elements):
+        assert np.array_equal(np.asarray(got, dtype=float), want)
+    pd.testing.assert_frame_equal(result.history, expected.history)
+
+
+def test_the_example_is_the_first_model(pair):
+    table = example_table()
+    assert list(table.columns) == ["point", "x_left", "y_left", "x_right", "y_right"]
+    assert list(table["point"]) == pair["points"]
+    for column, values in zip(table.columns[1:], ("x", "y", "xs", "ys")):
+        assert np.array_equal(table[column].astype(float).to_numpy(), pair[values])
+
+
+def test_the_grid_is_a_pair_file(tmp_path, form, pair):
+    path = tmp_path / "grid.csv"
+    path.write_text(csv_text(form.table()))
+    data = read_pair(path)
+    assert data.points == pair["points"]
+    assert np.array_equal(data.y_star, pair["ys"])
+
+
+def test_it_starts_with_the_first_approximation(form, pair):
+    """p = y* - y: no increment added yet."""
+    expected = jerie(pair, max_iterations=0)
+    same_result(form.result, expected)
+    assert np.allclose(expected.parallaxes, pair["ys"] - pair["y"], rtol=0, atol=1e-12)
+    assert shown(form) == {p: micrometres(v) for p, v in zip(pair["points"],
+                                                             expected.parallaxes)}
+    assert form.forms_view.titles == ("p = y* − y (14)",)
+
+
+def test_next_approximation_adds_a_row_to_the_history(form, pair):
+    for k in (1, 2, 3):
+        form.next_button.click()
+        expected = jerie(pair, max_iterations=k)
+        same_result(form.result, expected)
+        assert len(form.result.history) == k + 1
+        assert len(form.forms_view.children) == k + 1
+        assert form.forms_view.titles[-1] == f"approximation {k}"
+        assert f"approximation {k} (µm)" in form.parallax_view.value
+    page = form.forms_view.children[-1].value
+    assert "(18) mountainous terrain" in page and "(8), (9), (10), (12), (13)" in page
+
+
+def test_run_to_tolerance_is_jerie(form, pair):
+    form.run_button.click()
+    expected = jerie(pair, tolerance=1e-4)
+    same_result(form.result, expected)
+    assert bool(expected.converged)
+    assert form.status.value.startswith(f"converged after {int(expected.iterations)} ")
+    assert shown(form) == {p: micrometres(v) for p, v in zip(pair["points"],
+                                                             expected.parallaxes)}
+
+
+def test_an_edited_reading_is_computed_again(form, pair):
+    form.run_button.click()
+    before = shown(form)
+    row = pair["points"].index("1.3")
+    changed = pair["ys"].copy()
+    changed[row] += 0.010
+    form.cell("1.3", "y_right").value = f"{changed[row]:.3f}"
+    expected = jerie(pair, ys=changed, tolerance=1e-4)
+    same_result(form.result, expected)
+    assert shown(form) != before
+    assert shown(form) == {p: micrometres(v) for p, v in zip(pair["points"],
+                                                             expected.parallaxes)}
+
+
+def test_an_edit_keeps_the_number_of_approximations(form, pair):
+    form.next_button.click()
+    form.next_button.click()
+    changed = pair["xs"].copy()
+    changed[0] += 0.005
+    form.cell("1.1", "x_right").value = f"{changed[0]:.3f}"
+    expected = orient_pair(pair["x"], pair["y"], changed, pair["ys"], F, method="mountain",
+                           roles=pair["roles"], max_iterations=2)
+    same_result(form.result, expected)
+
+
+def test_the_desk_calculator(form, pair):
+    form.arithmetic.value = "desk"
+    form.run_button.click()
+    desk = DeskCalculator()
+    expected = pair_forms(pair["x"], pair["y"], pair["xs"], pair["ys"], F, pair["roles"],
+                          points=pair["points"], method="mountain", arithmetic=desk).result
+    assert list(form.result.parallaxes) == list(expected.parallaxes)       # Decimals, equal
+    assert [e for e in form.result.elements] == [e for e in expected.elements]
+    assert int(form.result.iterations) == int(expected.iterations)
+    assert "°" in form.elements_view.value                        # angles as written
+    assert "0.002 mm" in form.status.value                        # the desk's tolerance
+    form.arithmetic.value = "float64"
+    same_result(form.result, jerie(pair, tolerance=1e-4))
+
+
+def test_the_flat_terrain_approximation(form, pair):
+    form.method.value = "flat"
+    form.run_button.click()
+    same_result(form.result, jerie(pair, method="flat", tolerance=1e-4))
+    form.next_button.click()                       # converged: no further step to take
+    assert "(15) flat terrain" in form.forms_view.children[1].value
+
+
+def command_line_message(tmp_path, monkeypatch, capsys, form, *options):
+    """What `jerie sheet grid --focal F` prints for the grid as it stands (saved as `grid`)."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "grid").write_text(csv_text(form.table()))
+    status = main(["sheet", "grid", "--focal", f"{F:g}", *options])
+    err = capsys.readouterr().err
+    assert status == 2, err
+    assert err.startswith("jerie: ") and err.count("\n") == 1, err
+    return err[len("jerie: "):].rstrip("\n")
+
+
+BAD = {
+    "text": ("1.3", "y_right", "68.68o", "grid:3: column 'y_right' is not a number: '68.68o'"),
+    "empty": ("2.5", "x_left", "", "grid:7: column 'x_left' is empty"),
+    "zero base": ("1.1", "x_right", "0.000", "grid:2: point '1.1' (point 1 of section 4) has "
+                                             "a zero base"),
+}
+
+
+@pytest.mark.parametrize("case", BAD, ids=list(BAD))
+def test_a_bad_entry_gives_the_command_line_message_and_keeps_the_state(
+        case, form, pair, tmp_path, monkeypatch, capsys):
+    point, column, text, start = BAD[case]
+    form.run_button.click()
+    result, on_screen = form.result, (form.parallax_view.value, form.elements_view.value,
+                                      form.history_view.value)
+    form.cell(point, column).value = text
+    assert form.error is not None and form.error.startswith(start), form.error
+    assert form.error == command_line_message(tmp_path, monkeypatch, capsys, form)
+    assert form.error in form.message.value.replace("&#x27;", "'")
+    assert form.result is result
+    assert (form.parallax_view.value, form.elements_view.value,
+            form.history_view.value) == on_screen
+    form.next_button.click()                           # refused too: the state stays
+    assert form.result is result and form.approximations is None
+    form.cell(point, column).value = form.source.loc[pair["points"].index(point), column]
+    assert form.error is None and form.message.value == ""
+    same_result(form.result, jerie(pair, tolerance=1e-4))
+
+
+def test_a_bad_entry_on_the_desk_calculator(form, tmp_path, monkeypatch, capsys):
+    form.arithmetic.value = "desk"
+    form.cell("1.3", "x_right").value = form.cell("1.3", "x_left").value
+    assert form.error == command_line_message(tmp_path, monkeypatch, capsys, form, "--desk")
+    assert form.error.startswith("grid:3: point '1.3' (point 3 of section 4) has a zero base")
+
+
+def test_reset(form, pair):
+    form.run_button.click()
+    form.cell("1.3", "y_right").value = "70.000"
+    form.cell("1.5", "y_left").value = "x"
+    form.reset_button.click()
+    assert form.error is None and form.approximations == 0
+    assert form.table().equals(example_table())
+    same_result(form.result, jerie(pair, max_iterations=0))
+
+
+def test_a_pair_file(tmp_path):
+    synthetic = synthetic_pair(seed=3, relief=0.1, extra_points=2, noise=0.002)
+    path = tmp_path / "pair.csv"
+    synthetic.write_csv(path)
+    form = LiveForm.from_csv(path, synthetic.f)
+    form.run_button.click()
+    data = read_pair(path)
+    expected = orient_pair(data.x, data.y, data.x_star, data.y_star, synthetic.f,
+                           method="mountain", roles=data.roles)
+    same_result(form.result, expected)
+    assert list(form.roles) == list(data.roles)
+
+
+def test_the_static_state(pair):
+    runs = {"float64": LiveForm.example(), "desk calculator": LiveForm.example(arithmetic="desk")}
+    for form in runs.values():
+        form.run_button.click()
+    table = state_table(runs)
+    assert list(table["point"]) == pair["points"]
+    expected = jerie(pair, tolerance=1e-4)
+    assert np.array_equal(table["p, float64 (µm)"].to_numpy(), expected.parallaxes * 1000)
+    history = history_frame(runs["float64"].computation)
+    assert np.array_equal(history["ω (rad)"].to_numpy(), expected.history["omega"].to_numpy())
+    fig = convergence_figure({k: f.computation for k, f in runs.items()})
+    lines = [line for line in fig.axes[0].get_lines() if line.get_label() in runs]
+    assert len(lines) == 2
+    assert np.allclose(lines[0].get_ydata(), np.maximum(
+        expected.history["max_abs_p"].to_numpy() * 1000, 1e-4))
+
+
+def test_a_singular_geometry_is_refused_before_any_approximation(
+        form, pair, tmp_path, monkeypatch, capsys):
+    """At the start only p = y* - y is shown, but the first approximation's check of the six
+    points is made all the same, as `jerie sheet` makes it."""
+    result = form.result
+    form.cell("2.3", "x_left").value = form.cell("2.3", "x_right").value
+    assert form.error == command_line_message(tmp_path, monkeypatch, capsys, form)
+    assert form.error.startswith("grid:6: point '2.3' (point 4 of section 4) has a zero base")
+    assert form.result is result and form.approximations == 0
+
+
+def test_the_figure_is_legible_on_the_page():
+    """At most 6.5 in wide (printed at size) and no lettering below 8 pt."""
+    from matplotlib.text import Text
+
+    forms = {"float64": LiveForm.example()}
+    forms["float64"].run_button.click()
+    fig = convergence_figure({k: f.computation for k, f in forms.items()})
+    assert fig.get_size_inches()[0] <= 6.5
+    fig.canvas.draw()
+    sizes = [t.get_fontsize() for t in fig.findobj(Text) if t.get_visible() and t.get_text()]
+    assert sizes and min(sizes) >= 8
