@@ -28,8 +28,15 @@ example: venv
 handouts: venv system
 	$(PY) tools/build_handouts.py
 
+# JupyterLab on notebooks/ with the venv's kernel. The widget manager of notebooks 12 and 13
+# (@jupyter-widgets/jupyterlab-manager) comes prebuilt with the pinned jupyterlab_widgets:
+# no build step, no network; the check stops here if it is not enabled from the venv.
 lab: venv
-	$(VENV)/bin/jupyter lab notebooks
+	@$(VENV)/bin/jupyter labextension list 2>&1 | sed 's/\x1b\[[0-9;]*m//g' \
+	  | awk '/^ *\// {dir = $$1} /@jupyter-widgets\/jupyterlab-manager/ && / enabled / && / OK/ {print dir}' \
+	  | grep -qx "$(CURDIR)/$(VENV)/share/jupyter/labextensions" \
+	  || { echo "make lab: @jupyter-widgets/jupyterlab-manager is not enabled from $(VENV) (see jupyter labextension list)"; exit 1; }
+	$(VENV)/bin/jupyter lab --notebook-dir=notebooks $(if $(filter 0,$(shell id -u)),--allow-root)
 
 benchmarks: venv
 	for b in benchmarks/*.py; do $(PY) $$b || exit 1; done
