@@ -33,6 +33,7 @@ import io
 import os
 import tempfile
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -128,6 +129,15 @@ class GridFile(os.PathLike):
         return self.name
 
 
+class Filled(NamedTuple):
+    """The forms of a pair filled in: the pair as read, the rows of the six points of
+    section 4, the :class:`jerie.hand.forms.Computation`."""
+
+    data: object
+    roles: np.ndarray
+    computation: object
+
+
 def orient_readings(path, f, method="mountain", desk=None, max_iterations=MAX_ITERATIONS):
     """Read a ``jerie pair`` file and fill in its computing forms, as ``jerie sheet FILE.csv
     --focal F --method METHOD [--desk]`` does: the same readers, the same roles, the same
@@ -135,7 +145,8 @@ def orient_readings(path, f, method="mountain", desk=None, max_iterations=MAX_IT
     made all the same and put aside: it checks the geometry of the six points, so that a
     zero base is refused before any approximation, as on the command line.
 
-    Returns (:class:`jerie.io.PairInput`, roles, :class:`jerie.hand.forms.Computation`).
+    Returns a :class:`Filled` (:class:`jerie.io.PairInput`, roles,
+    :class:`jerie.hand.forms.Computation`).
 
     Raises
     ------
@@ -165,7 +176,28 @@ def orient_readings(path, f, method="mountain", desk=None, max_iterations=MAX_IT
                                  max_iterations=max_iterations)
     except GeometryError as error:
         raise in_file(error, data, roles) from None
-    return data, roles, computation
+    return Filled(data, roles, computation)
+
+
+def fill_in(table, f, method="mountain", arithmetic="float64", max_iterations=MAX_ITERATIONS,
+            name="grid"):
+    """The forms of a table of readings (text, as in the grid), as the live form fills them
+    in: the table written out as the file ``name`` (:class:`GridFile`), then
+    :func:`orient_readings`; ``arithmetic`` "float64" or "desk". Raises as it does."""
+    desk = DeskCalculator() if arithmetic == "desk" else None
+    with tempfile.TemporaryDirectory(prefix="jerie-live-form-") as folder:
+        grid = GridFile(name, Path(folder) / "grid.csv")
+        grid.path.write_text(csv_text(table), encoding="utf-8")
+        return orient_readings(grid, f, method, desk, max_iterations)
+
+
+def entry_message(table, f, **options):
+    """The message the live form shows for a table of readings (None: it is accepted)."""
+    try:
+        fill_in(table, f, **options)
+    except JerieError as error:
+        return str(error)
+    return None
 
 
 # --- what is shown ----------------------------------------------------------------------------
@@ -195,8 +227,8 @@ def parallax_frame(data, roles, computation) -> pd.DataFrame:
 
 def state_table(runs) -> pd.DataFrame:
     """The remaining y-parallaxes of several runs side by side: a row per point, its role,
-    p (um) per run. ``runs`` maps a label to a :class:`LiveForm` (its state on screen)."""
-    frames = [parallax_frame(form.data, form.roles, form.computation) for form in runs.values()]
+    p (um) per run. ``runs`` maps a label to a :class:`Filled` (:func:`fill_in`)."""
+    frames = [parallax_frame(*run) for run in runs.values()]
     table = frames[0][["point", "role"]].copy()
     for label, frame in zip(runs, frames):
         table[f"p, {label} (µm)"] = frame["p (µm)"].to_numpy()

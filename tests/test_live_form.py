@@ -20,8 +20,9 @@ from jerie.pair import orient_pair
 from jerie.points import assign_roles
 from jerie.synthetic import synthetic_pair
 
-from classroom.live_form import (LiveForm, convergence_figure, csv_text, example_table,
-                                 history_frame, micrometres, state_table)
+from classroom.live_form import (LiveForm, convergence_figure, csv_text, entry_message,
+                                 example_table, fill_in, history_frame, micrometres,
+                                 state_table)
 
 
 @pytest.fixture(scope="module")
@@ -190,6 +191,7 @@ def test_a_bad_entry_gives_the_command_line_message_and_keeps_the_state(
     form.cell(point, column).value = text
     assert form.error is not None and form.error.startswith(start), form.error
     assert form.error == command_line_message(tmp_path, monkeypatch, capsys, form)
+    assert form.error == entry_message(form.table(), F)
     assert form.error in form.message.value.replace("&#x27;", "'")
     assert form.result is result
     assert (form.parallax_view.value, form.elements_view.value,
@@ -232,16 +234,20 @@ def test_a_pair_file(tmp_path):
 
 
 def test_the_static_state(pair):
-    runs = {"float64": LiveForm.example(), "desk calculator": LiveForm.example(arithmetic="desk")}
-    for form in runs.values():
-        form.run_button.click()
+    """What the book shows: the example filled in without widgets, as the form fills it."""
+    runs = {"float64": fill_in(example_table(), F),
+            "desk calculator": fill_in(example_table(), F, arithmetic="desk")}
+    form = LiveForm.example(arithmetic="desk")
+    form.run_button.click()
+    assert list(form.result.parallaxes) == list(runs["desk calculator"].computation.result
+                                                .parallaxes)
     table = state_table(runs)
     assert list(table["point"]) == pair["points"]
     expected = jerie(pair, tolerance=1e-4)
     assert np.array_equal(table["p, float64 (µm)"].to_numpy(), expected.parallaxes * 1000)
     history = history_frame(runs["float64"].computation)
     assert np.array_equal(history["ω (rad)"].to_numpy(), expected.history["omega"].to_numpy())
-    fig = convergence_figure({k: f.computation for k, f in runs.items()})
+    fig = convergence_figure({k: run.computation for k, run in runs.items()})
     lines = [line for line in fig.axes[0].get_lines() if line.get_label() in runs]
     assert len(lines) == 2
     assert np.allclose(lines[0].get_ydata(), np.maximum(
