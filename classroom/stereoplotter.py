@@ -44,14 +44,12 @@ from jerie.reduction import reduce
 from jerie.rotation import rotation_matrix
 from jerie.synthetic import point_at_depth
 
-from .live_form import signed
+from .live_form import ELEMENT_HTML, signed
 
 UNIT = {"omega": 1e-3, "phi": 1e-3, "kappa": 1e-3, "by_bx": 1e-3, "bz_bx": 1e-3}
 """The slider unit of each element: milliradians for the angles, thousandths for by/bx, bz/bx."""
 UNIT_TEXT = {"omega": "mrad", "phi": "mrad", "kappa": "mrad", "by_bx": "× 10⁻³",
              "bz_bx": "× 10⁻³"}
-LABEL_HTML = {"omega": "ω", "phi": "φ", "kappa": "κ", "by_bx": "b<sub>y</sub>/b<sub>x</sub>",
-              "bz_bx": "b<sub>z</sub>/b<sub>x</sub>"}
 LABEL_TEXT = {"omega": "ω", "phi": "φ", "kappa": "κ", "by_bx": "by/bx", "bz_bx": "bz/bx"}
 LABEL_TEX = {"omega": r"$\omega$", "phi": r"$\varphi$", "kappa": r"$\kappa$",
              "by_bx": r"$b_y/b_x$", "bz_bx": r"$b_z/b_x$"}
@@ -384,7 +382,7 @@ class Stereoplotter:
             slider.observe(self._moved, names="value")
             self.sliders[element], self.boxes[element] = slider, box
             rows.append(widgets.HBox([
-                widgets.HTML(f"<b style='font-size:14px'>{LABEL_HTML[element]}</b>",
+                widgets.HTML(f"<b style='font-size:14px'>{ELEMENT_HTML[element]}</b>",
                              layout=widgets.Layout(width="4.5em")),
                 slider, box, widgets.HTML(UNIT_TEXT[element])]))
         self.reset_button = widgets.Button(description="all elements zero")

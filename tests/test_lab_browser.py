@@ -31,6 +31,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from first_model import first_model
 
 REPO = Path(__file__).resolve().parents[1]
 VENV_BIN = REPO / ".venv" / "bin"
@@ -315,22 +316,6 @@ def screenshot(driver, selector, name):
     return path
 
 
-# --- what jerie computes, called directly -----------------------------------------------------
-
-def example_pair():
-    """The first model of the built-in worked example: x, y, x*, y*, roles, point names."""
-    from jerie.hand.example import worked_strip
-    from jerie.points import assign_roles
-
-    _, observations, _ = worked_strip()
-    left = observations[observations["photo"] == "101"].set_index("point")
-    right = observations[observations["photo"] == "102"].set_index("point")
-    points = [p for p in left.index if p in right.index]
-    x, y = left.loc[points, "x"].to_numpy(), left.loc[points, "y"].to_numpy()
-    xs, ys = right.loc[points, "x"].to_numpy(), right.loc[points, "y"].to_numpy()
-    return x, y, xs, ys, assign_roles(x, y, xs, ys), points
-
-
 # --- the tests --------------------------------------------------------------------------------
 
 def test_widget_extension_is_enabled_from_the_venv(tmp_path):
@@ -358,7 +343,8 @@ def test_live_form_in_the_browser(lab, browser):
     a new reading into the grid: the remaining y-parallaxes shown are jerie's."""
     from jerie.pair import orient_pair
 
-    x, y, xs, ys, roles, points = example_pair()
+    model = first_model()
+    x, y, xs, ys, roles, points = (model[k] for k in ("x", "y", "xs", "ys", "roles", "points"))
     open_and_run_all(browser, lab, NOTEBOOKS["live form"])
     grid = ".jerie-live .jerie-parallaxes .jerie-p"
     first = orient_pair(x, y, xs, ys, 152.0, method="mountain", roles=roles,

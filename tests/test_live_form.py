@@ -13,12 +13,13 @@ import pytest
 
 from jerie.cli import main
 from jerie.hand.desk import DeskCalculator
-from jerie.hand.example import F, worked_strip
+from jerie.hand.example import F
 from jerie.hand.forms import pair_forms
 from jerie.io import read_pair
 from jerie.pair import orient_pair
-from jerie.points import assign_roles
 from jerie.synthetic import synthetic_pair
+
+from first_model import first_model
 
 from classroom.live_form import (LiveForm, convergence_figure, csv_text, entry_message,
                                  example_table, fill_in, history_frame, micrometres,
@@ -27,15 +28,8 @@ from classroom.live_form import (LiveForm, convergence_figure, csv_text, entry_m
 
 @pytest.fixture(scope="module")
 def pair():
-    """The first model of the worked example, read from the strip's observations here."""
-    _, observations, _ = worked_strip()
-    left = observations[observations["photo"] == "101"].set_index("point")
-    right = observations[observations["photo"] == "102"].set_index("point")
-    points = [p for p in left.index if p in right.index]
-    x, y = left.loc[points, "x"].to_numpy(), left.loc[points, "y"].to_numpy()
-    xs, ys = right.loc[points, "x"].to_numpy(), right.loc[points, "y"].to_numpy()
-    return {"x": x, "y": y, "xs": xs, "ys": ys, "roles": assign_roles(x, y, xs, ys),
-            "points": points}
+    """The first model of the worked example, read from the strip's observations."""
+    return first_model()
 
 
 @pytest.fixture
