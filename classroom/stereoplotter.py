@@ -298,7 +298,7 @@ def patterns_figure(pair=None, amount=1.0):
     import matplotlib.pyplot as plt
 
     pair = explore_pair() if pair is None else pair
-    fig, axes = plt.subplots(3, 2, figsize=(6.4, 8.6))
+    fig, axes = plt.subplots(3, 2, figsize=(6.4, 7.2))
     for ax, name in zip(axes.ravel(), ELEMENTS):
         values = dict.fromkeys(ELEMENTS, 0.0)
         values[name] = amount
