@@ -1,6 +1,6 @@
-"""Jerie's elements in the textbook convention (Wolf & Dewitt) and in OpenCV's, derived.
+"""Jerie's elements in the textbook convention (Wolf & DeWitt) and in OpenCV's, derived.
 
-Wolf & Dewitt, *Elements of Photogrammetry*: ``M_W = R3(kappa) R2(phi) R1(omega)`` with the
+Wolf & DeWitt, *Elements of Photogrammetry*: ``M_W = R3(kappa) R2(phi) R1(omega)`` with the
 passive (coordinate) rotations :func:`R1`, :func:`R2`, :func:`R3`, image vector
 ``(x, y, -f)`` (camera looking down its -z axis), model Z up:
 ``x = -f q1/q3``, ``y = -f q2/q3``, ``q = M_W (P_W - C_W)``.

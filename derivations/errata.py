@@ -404,7 +404,7 @@ CHECKS = [
     Check("7", "chain (4)-(7)", "printed (5)-(7) composed on (4) = one collinearity", A_,
           "the chain is x* = f c1/c3, y* = -f c2/c3, c = M (P - C), M = Rz(kappa)^T Ry(phi) "
           "Rx(omega), a rotation", _chain),
-    Check("7", "Wolf & Dewitt", "M_W = R3 R2 R1 (passive), image (x, y, -f), Z up", A_,
+    Check("7", "Wolf & DeWitt", "M_W = R3 R2 R1 (passive), image (x, y, -f), Z up", A_,
           "M_W = D M D, D = diag(1,-1,-1): omega_W = -omega, phi_W = phi, kappa_W = -kappa, "
           "C_W = (bx, -by, -bz)", _wolf_dewitt),
     Check("7", "OpenCV", "R, t of findEssentialMat/recoverPose", A_,

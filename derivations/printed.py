@@ -89,7 +89,7 @@ ENTRIES = [
     Printed("7", "chain (4)-(7)", "If the camera now be turned, in the order, by angles, "
             "ω , ϕ , κ about the relevant axes, the picture coordinates are changed, "
             "step-by-step, as follows", None, None),
-    Printed("7", "Wolf & Dewitt", "(no counterpart in the paper: the elements of (5)-(7) "
+    Printed("7", "Wolf & DeWitt", "(no counterpart in the paper: the elements of (5)-(7) "
             "in the textbook convention)", None, None),
     Printed("7", "OpenCV", "(no counterpart in the paper: the elements of (5)-(7) as "
             "OpenCV's R, t)", None, None),

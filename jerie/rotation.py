@@ -1,11 +1,11 @@
-"""The rotation matrix of Jerie's elements, and the textbook convention of Wolf & Dewitt.
+"""The rotation matrix of Jerie's elements, and the textbook convention of Wolf & DeWitt.
 
 Jerie's chain (5)-(7) is a collinearity projection through one rotation matrix (proved in
 ``derivations``): with c = M (P - C),
 
     x = f c1/c3,  y = -f c2/c3,   M = Rz(kappa)^T Ry(phi) Rx(omega),
 
-Rx, Ry, Rz the active rotations about the axes (below). Wolf & Dewitt, Elements of
+Rx, Ry, Rz the active rotations about the axes (below). Wolf & DeWitt, Elements of
 Photogrammetry, write M_W = R3(kappa) R2(phi) R1(omega) with passive rotations, image vector
 (x, y, -f) and model Z up. Jerie's frame (X, Y, Z depth) is Wolf's turned half a turn about
 X, D = diag(1, -1, -1), so M_W = D M_J D, and since D Rx(a) D = Rx(a), D Ry(a) D = Ry(-a),
@@ -77,7 +77,7 @@ def collinearity(P, C, M, f):
 
 
 def wolf_matrix(omega, phi, kappa):
-    """Wolf & Dewitt's M = R3(kappa) R2(phi) R1(omega), with their passive rotations."""
+    """Wolf & DeWitt's M = R3(kappa) R2(phi) R1(omega), with their passive rotations."""
     return rz(-kappa) @ ry(-phi) @ rx(-omega)
 
 
@@ -86,7 +86,7 @@ FLIP = np.diag([1.0, -1.0, -1.0])
 
 
 def to_wolf(elements: Elements) -> Elements:
-    """A pair's elements in Wolf & Dewitt's convention (left camera fixed at zero)."""
+    """A pair's elements in Wolf & DeWitt's convention (left camera fixed at zero)."""
     e = elements
     return Elements(-np.asarray(e.omega), np.asarray(e.phi), -np.asarray(e.kappa),
                     -np.asarray(e.by_bx), -np.asarray(e.bz_bx))

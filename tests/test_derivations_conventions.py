@@ -1,4 +1,4 @@
-"""Jerie's elements in Wolf & Dewitt's and OpenCV's conventions."""
+"""Jerie's elements in Wolf & DeWitt's and OpenCV's conventions."""
 import numpy as np
 
 from derivations import conventions as cv
@@ -13,7 +13,7 @@ def jerie_M(w, p, k):
 
 
 def wolf_dewitt_M(w, p, k):
-    """Wolf & Dewitt's m_ij as printed in the textbook (collinearity rotation matrix)."""
+    """Wolf & DeWitt's m_ij as printed in the textbook (collinearity rotation matrix)."""
     cw, sw, cp, sp_, ck, sk = np.cos(w), np.sin(w), np.cos(p), np.sin(p), np.cos(k), np.sin(k)
     return np.array([
         [cp * ck, sw * sp_ * ck + cw * sk, -cw * sp_ * ck + sw * sk],

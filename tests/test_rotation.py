@@ -1,4 +1,4 @@
-"""Conventions: Jerie's rotation matrix and the Wolf & Dewitt textbook convention."""
+"""Conventions: Jerie's rotation matrix and the Wolf & DeWitt textbook convention."""
 
 import numpy as np
 

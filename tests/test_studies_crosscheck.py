@@ -65,7 +65,7 @@ def test_standard_errors_of_one_pair_match_a_monte_carlo():
 def test_conventions_table():
     pairs = synthetic_pair(seed=1)
     jerie_wolf, cv = crosscheck.conventions(pairs.elements)
-    assert jerie_wolf.convention.tolist() == ["Jerie", "Wolf & Dewitt"]
+    assert jerie_wolf.convention.tolist() == ["Jerie", "Wolf & DeWitt"]
     assert jerie_wolf.loc[1, "omega"] == pytest.approx(-jerie_wolf.loc[0, "omega"])
     R = cv[[f"R{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]].to_numpy().reshape(3, 3)
     np.testing.assert_allclose(R @ R.T, np.eye(3), atol=1e-15)

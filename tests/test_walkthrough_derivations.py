@@ -133,7 +133,7 @@ def test_part_names_typeset_in_math():
     assert w.part_tex("v_4") == "v_{4}"
     assert w.part_tex("omega_2") == r"\omega_{2}"
     assert w.part_tex("y(3) via y(2)") == r"\text{y(3) via y(2)}"
-    assert w.part_tex("Wolf & Dewitt") == r"\text{Wolf \& Dewitt}"
+    assert w.part_tex("Wolf & DeWitt") == r"\text{Wolf \& DeWitt}"
     # no underscore is left inside \text{} of any comparison (MathJax shows it raw)
     import re
 

@@ -34,7 +34,7 @@ def add_parser(sub):
     p.add_argument("--bx", type=float, metavar="BX",
                    help="base component bx (any unit): also print by and bz in that unit")
     p.add_argument("--convention", choices=CONVENTIONS, default="jerie",
-                   help="convention of the printed elements: Jerie's, or Wolf & Dewitt's "
+                   help="convention of the printed elements: Jerie's, or Wolf & DeWitt's "
                         "(omega, kappa, by, bz change sign)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(run=run)

@@ -194,15 +194,15 @@ def wide(table, value="ratio_rms", scenario="six + 10 points"):
 
 
 def conventions(elements: Elements):
-    """One pair's elements in the three conventions: Jerie's, Wolf & Dewitt's, OpenCV's.
+    """One pair's elements in the three conventions: Jerie's, Wolf & DeWitt's, OpenCV's.
 
-    Returns two DataFrames: the five elements in Jerie's and in Wolf & Dewitt's convention
+    Returns two DataFrames: the five elements in Jerie's and in Wolf & DeWitt's convention
     (a row each), and OpenCV's R and t (their nine and three entries, row-major).
     """
     w = to_wolf(elements)
     R, t = to_opencv(elements)
     rows = [{"convention": "Jerie", **{e: float(v) for e, v in zip(ELEMENTS, elements)}},
-            {"convention": "Wolf & Dewitt", **{e: float(v) for e, v in zip(ELEMENTS, w)}}]
+            {"convention": "Wolf & DeWitt", **{e: float(v) for e, v in zip(ELEMENTS, w)}}]
     frame = pd.DataFrame(rows)
     cv = {f"R{i + 1}{j + 1}": float(R[i, j]) for i in range(3) for j in range(3)}
     cv.update({f"t{i + 1}": float(t[i]) for i in range(3)})
