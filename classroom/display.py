@@ -86,50 +86,118 @@ def _is_number(v: Any) -> bool:
     return isinstance(v, numbers.Real) and not isinstance(v, bool)
 
 
-def _fixed(n: int, na_rep: str):
-    """A formatter: numbers with ``n`` decimals, missing values as ``na_rep``, others str()."""
-
-    def fmt(v: Any) -> str:
-        if v is None or (isinstance(v, float) and np.isnan(v)) or v is pd.NA:
-            return na_rep
-        if _is_number(v):
-            text = f"{float(v):.{n}f}"
-            # a value that rounds to zero prints without a sign ("-0.00" misleads)
-            return text[1:] if text.startswith("-") and float(text) == 0 else text
-        return str(v)
-
-    return fmt
+def _missing(v: Any) -> bool:
+    return v is None or v is pd.NA or (isinstance(v, float) and np.isnan(v))
 
 
-def _formatters(df: pd.DataFrame, decimals, na_rep: str) -> dict:
-    """Per-column formatters from ``decimals`` (None, an int, or a {column: int} dict)."""
-    if decimals is None:
-        return {}
+def _auto_decimals(values) -> int:
+    """Decimals for a float column given none: whole numbers as integers, otherwise four
+    significant digits of the largest value (at most six decimals; never e-notation)."""
+    v = np.abs(np.asarray([float(x) for x in values if _is_number(x) and not _missing(x)]))
+    v = v[np.isfinite(v)]
+    if v.size == 0 or np.all(v == np.round(v)):
+        return 0
+    largest = v.max()
+    if largest == 0:
+        return 0
+    return int(min(6, max(0, 3 - np.floor(np.log10(largest)))))
+
+
+def _number_text(v: float, n: int, minus: str) -> str:
+    """``v`` with ``n`` decimals; a value that rounds to zero without a sign ("-0.00"
+    misleads); the minus sign ``minus`` (a real minus, not a hyphen)."""
+    text = f"{float(v):.{n}f}"
+    if text.startswith("-"):
+        text = text[1:] if float(text) == 0 else minus + text[1:]
+    return text
+
+
+def _column_decimals(df: pd.DataFrame, decimals) -> dict:
+    """Decimals per numeric column from ``decimals`` (None, an int, or a {column: int}
+    dict); columns not given get :func:`_auto_decimals`, integer columns 0."""
+    if decimals is not None and not isinstance(decimals, (Mapping, numbers.Integral)) \
+            or isinstance(decimals, bool):
+        raise TypeError("show_table: decimals must be None, an int, or a dict {column: int}, "
+                        f"not {type(decimals).__name__}")
     if isinstance(decimals, Mapping):
         unknown = [c for c in decimals if c not in df.columns]
         if unknown:
             raise KeyError(f"show_table: decimals given for unknown columns {unknown!r}; "
                            f"the columns are {list(df.columns)!r}")
-        return {c: _fixed(int(n), na_rep) for c, n in decimals.items()}
-    if isinstance(decimals, numbers.Integral) and not isinstance(decimals, bool):
-        return {
-            c: _fixed(int(decimals), na_rep)
-            for c in df.columns
-            if pd.api.types.is_float_dtype(df[c].dtype)
-            or (df[c].dtype == object and df[c].map(lambda v: isinstance(v, float)).any())
-        }
-    raise TypeError("show_table: decimals must be None, an int, or a dict {column: int}, "
-                    f"not {type(decimals).__name__}")
+    out = {}
+    for c in df.columns:
+        col = df[c]
+        if isinstance(decimals, Mapping) and c in decimals:
+            out[c] = int(decimals[c])
+        elif pd.api.types.is_integer_dtype(col.dtype) or pd.api.types.is_bool_dtype(col.dtype):
+            continue
+        elif isinstance(decimals, numbers.Integral) and (
+                pd.api.types.is_float_dtype(col.dtype)
+                or col.map(lambda v: isinstance(v, float)).any()):
+            out[c] = int(decimals)
+        elif pd.api.types.is_float_dtype(col.dtype) or col.map(
+                lambda v: isinstance(v, (float, np.floating))).any():
+            out[c] = _auto_decimals(col)
+    return out
 
 
-def _plain_text(df: pd.DataFrame, formatters: dict, index: bool, na_rep: str) -> str:
-    fmts = {c: f for c, f in formatters.items()}
-    return df.to_string(formatters=fmts or None, index=index, na_rep=na_rep)
+def _is_numeric_column(col: pd.Series) -> bool:
+    values = [v for v in col if not _missing(v)]
+    return bool(values) and all(_is_number(v) for v in values)
 
 
-def _latex_table(styler, n_rows: int, caption: str | None) -> str:
+def _cell(v: Any, n: int | None, target: str, na_rep: str) -> str:
+    """One cell as ``target`` ('html', 'latex', 'plain') shows it: numbers fixed-point,
+    integers as integers, strings that are internal names as their label."""
+    from . import labels
+
+    if _missing(v):
+        return na_rep
+    if _is_number(v):
+        if n is None:
+            if isinstance(v, numbers.Integral) or float(v).is_integer():
+                n = 0
+            else:
+                n = _auto_decimals([v])
+        minus = {"html": "\u2212", "latex": "$-$", "plain": "-"}[target]
+        return _number_text(v, n, minus)
+    text = str(v)
+    if text in labels.LABELS:
+        text = labels.label(text)
+        return {"html": labels.html, "latex": labels.latex, "plain": labels.plain}[target](text)
+    if target == "html":
+        return _html_escape(text)
+    if target == "latex":
+        return latex_escape(text)
+    return text
+
+
+def _header(name: Any, target: str) -> str:
+    """A column or index name as its label (:mod:`classroom.labels`); a name the map does
+    not hold is shown as written, escaped."""
+    return _cell(str(name), 0, target, "")
+
+
+def _rendered(df: pd.DataFrame, decimals, index: bool, na_rep: str, target: str):
+    """``df`` as a frame of strings for ``target``, headers relabelled."""
+    cols = _column_decimals(df, decimals)
+    body = {}
+    for j, c in enumerate(df.columns):
+        n = cols.get(c)
+        body[j] = [_cell(v, n, target, na_rep) for v in df[c]]
+    out = pd.DataFrame(body)
+    out.columns = pd.Index([_header(c, target) for c in df.columns])
+    if index:
+        out.index = pd.Index([_cell(v, None, target, na_rep) for v in df.index],
+                             name=None if df.index.name is None
+                             else _header(df.index.name, target))
+    return out
+
+
+def _latex_table(styler, n_rows: int, caption: str | None, column_format=None) -> str:
     long = n_rows > LONG_TABLE_ROWS
     body = styler.to_latex(
+        column_format=column_format,
         hrules=True,
         multicol_align="c",
         environment="longtable" if long else None,
@@ -206,23 +274,28 @@ def table_bundle(
             # a named index ("point") becomes the first column: one header row, not two
             df = df.reset_index()
             index = False
-        fmts = _formatters(df, decimals, na_rep)
-        html_styler = df.style.format(na_rep=na_rep, escape="html")
-        latex_styler = df.style.format(na_rep=na_rep, escape="latex-math")
-        if fmts:
-            html_styler = html_styler.format(fmts, na_rep=na_rep, escape="html")
-            latex_styler = latex_styler.format(fmts, na_rep=na_rep, escape="latex-math")
-        for axis in (0, 1):
-            html_styler = html_styler.format_index(escape="html", axis=axis)
-            latex_styler = latex_styler.format_index(escape="latex-math", axis=axis)
+        numeric = [_is_numeric_column(df[c]) for c in df.columns]
+        shown = {t: _rendered(df, decimals, index, na_rep, t) for t in ("html", "latex", "plain")}
+        # numbers right-aligned (fixed decimals per column: the decimal points align)
+        align = "".join("r" if k else "l" for k in numeric)
+        html_styler = shown["html"].style
+        right = [c for c, k in zip(shown["html"].columns, numeric) if k]
+        if right:
+            html_styler = html_styler.set_properties(subset=right, **{"text-align": "right"})
+            html_styler = html_styler.set_table_styles(
+                {c: [{"selector": "th", "props": "text-align: right"}] for c in right},
+                overwrite=False)
+        latex_styler = shown["latex"].style
         if not index:
             html_styler = html_styler.hide(axis="index")
             latex_styler = latex_styler.hide(axis="index")
+        else:
+            align = "l" + align
         if caption:
             html_styler = html_styler.set_caption(_html_escape(caption))
         html = html_styler.set_uuid(_next_uuid()).to_html()
-        latex = _latex_table(latex_styler, len(df), caption)
-        plain = _plain_text(df, fmts, index, na_rep)
+        latex = _latex_table(latex_styler, len(df), caption, column_format=align)
+        plain = shown["plain"].to_string(index=index)
     else:
         raise TypeError(
             "show_table: expected a pandas DataFrame, Series or Styler, "

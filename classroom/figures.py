@@ -3,7 +3,9 @@
 and a formed strip in plan and profile (notebook 08).
 
 Each function returns a matplotlib Figure (:func:`parallax_patterns` also a table); the
-notebooks only call them.
+notebooks only call them. The figures are drawn at the size they print: :data:`TEXT_WIDTH`
+inches wide (the 15 cm text width of the handouts), lettering of at least 8 pt
+(:data:`SMALL`), every name through the map of :mod:`classroom.labels`.
 """
 
 from __future__ import annotations
@@ -15,6 +17,13 @@ import matplotlib.pyplot as plt
 from jerie.parallax import ELEMENTS, Elements, parallax_coefficients
 from jerie.points import ROLE_SIGN
 from jerie.projection import project
+
+from .labels import figure_text, relabel_figure
+
+#: the width of the printed text (inches): 15 cm
+TEXT_WIDTH = 5.9
+#: the smallest lettering at print size (pt), and the size of panel titles
+SMALL, TITLE = 8, 9
 
 LABELS = {"omega": r"$d\omega$", "phi": r"$d\varphi$", "kappa": r"$d\kappa$",
           "by_bx": r"$d(b_y/b_x)$", "bz_bx": r"$d(b_z/b_x)$"}
@@ -29,7 +38,8 @@ def figure_1(f=152.0, base=92.0, d=80.0, photo_format=230.0):
     a dependent pair in plan (picture coordinates of the preceding picture, mm), their
     principal verticals, and the six points of section 4 with the paper's numbering.
     """
-    fig, (side, plan) = plt.subplots(1, 2, figsize=(10, 4.6), gridspec_kw={"width_ratios": [1, 1.15]})
+    fig, (side, plan) = plt.subplots(1, 2, figsize=(TEXT_WIDTH, 3.3),
+                                     gridspec_kw={"width_ratios": [1, 1.15]})
     # side view (X to the right, Z downward), units of the flying height
     H, X_P = 1.0, 0.45
     bx = 0.55
@@ -45,39 +55,42 @@ def figure_1(f=152.0, base=92.0, d=80.0, photo_format=230.0):
     side.plot(X_P, H, "C0o")
     side.text(X_P + 0.03, H, r"$P(X, Y, Z)$", va="center")
     side.plot([-0.3, 0.9], [H, H], color="0.6", lw=0.6, ls="--")
-    side.annotate("", (-0.25, 0.3), (-0.25, 0.0), arrowprops=dict(arrowstyle="->"))
-    side.text(-0.23, 0.3, "Z", va="top")
-    side.annotate("", (0.3, 0.0), (0.0, 0.0), arrowprops=dict(arrowstyle="->"))
-    side.text(0.3, 0.03, "X")
-    side.text(-0.36, plane + 0.06, r"pictures, at distance $f$", fontsize=8)
-    side.text(0.5, 0.55, r"$x = f\,X/Z$" "\n" r"$y = -f\,Y/Z$" "\n" r"$x^{(1)} = f\,(X - b_x)/Z$",
-              fontsize=9)
-    side.set_xlim(-0.4, 1.0)
+    side.annotate("", (-0.3, 0.95), (-0.3, 0.65), arrowprops=dict(arrowstyle="->"))
+    side.text(-0.27, 0.95, "Z", va="bottom", fontsize=SMALL)
+    side.annotate("", (-0.0, 0.65), (-0.3, 0.65), arrowprops=dict(arrowstyle="->"))
+    side.text(0.0, 0.62, "X", va="bottom", fontsize=SMALL)
+    side.text(bx + 0.19, plane, "pictures,\n" r"at distance $f$", fontsize=SMALL,
+              va="center")
+    side.text(0.6, 0.62, r"$x = f\,X/Z$" "\n" r"$y = -f\,Y/Z$" "\n" r"$x^{(1)} = f\,(X - b_x)/Z$",
+              fontsize=SMALL)
+    side.set_xlim(-0.4, 1.15)
     side.set_ylim(1.12, -0.15)
     side.set_aspect("equal")
     side.axis("off")
-    side.set_title("The camera in its standard position, and displaced by $b_x$", fontsize=10)
+    side.set_title("Side view", fontsize=TITLE)
     # plan of the overlap, coordinates of the preceding picture (mm)
     half = photo_format / 2
     for x0, name, colour in ((0.0, "preceding picture", "C0"), (base, "new picture", "C1")):
         plan.add_patch(plt.Rectangle((x0 - half, -half), photo_format, photo_format, fill=False,
                                      ec=colour, lw=1.2))
         plan.plot([x0, x0], [-half, half], color=colour, lw=0.6, ls=":")
-        plan.text(x0, half + 6, name, color=colour, ha="center", fontsize=8)
+        plan.text(x0, half + 8 + (20 if x0 else 0), name, color=colour, ha="center",
+                  fontsize=SMALL)
     for i, sign in enumerate(ROLE_SIGN):
         x0 = base if i % 2 else 0.0
         plan.plot(x0, sign * d, "ko", ms=4)
-        plan.annotate(str(i + 1), (x0, sign * d), (x0 + 4, sign * d + 4), fontsize=9)
+        plan.annotate(str(i + 1), (x0, sign * d), (x0 + 5, sign * d + 5), fontsize=SMALL)
     plan.annotate("", (0, -d), (0, 0), arrowprops=dict(arrowstyle="<->", color="C3"))
     plan.text(-4, -d / 2, "d", color="C3", ha="right")
     plan.annotate("", (base, -half - 10), (0, -half - 10), arrowprops=dict(arrowstyle="<->", color="C3"))
-    plan.text(base / 2, -half - 20, r"$b = x - x^{*}$", color="C3", ha="center", fontsize=9)
+    plan.text(base / 2, -half - 14, r"$b = x - x^{*}$", color="C3", ha="center", va="top",
+              fontsize=SMALL)
     plan.set_xlim(-half - 10, base + half + 10)
-    plan.set_ylim(-half - 30, half + 20)
+    plan.set_ylim(-half - 45, half + 40)
     plan.set_aspect("equal")
     plan.set_xlabel("x (mm)")
     plan.set_ylabel("y (mm)")
-    plan.set_title("The six points of section 4 (paper's numbering)", fontsize=10)
+    plan.set_title("Plan: the six points of section 4", fontsize=TITLE)
     fig.tight_layout()
     return fig
 
@@ -88,7 +101,8 @@ def parallax_patterns(f=152.0, flying_height=1500.0, base=92.0, step=0.01, grid=
 
     For a change ``step`` of one element (radians, or a ratio), the exact forward chain
     (2)-(7) over flat terrain at the flying height moves each point of a grid on the new
-    picture; the arrows show that displacement (x and y) and the colour its y part, the
+    picture; the arrows show that displacement (x and y), every panel on one scale with a
+    reference arrow, and the colour its y part, the
     y-parallax that (14) predicts: x* kappa, x* y*/f phi, f (1 + y*^2/f^2) omega,
     y* b/f bz/bx, b by/bx. Returns (figure, table of the largest |dy| from the chain and
     from (14)).
@@ -104,40 +118,52 @@ def parallax_patterns(f=152.0, flying_height=1500.0, base=92.0, step=0.01, grid=
     b = np.full_like(x_star, base)
     zero = project(X, Y, Z, bx, 0.0, 0.0, 0.0, 0.0, 0.0, f)
     coefficients = parallax_coefficients(x_star, y_star, b, f)
-    fig, grid_axes = plt.subplots(2, 3, figsize=(9.6, 6.6), sharex=True, sharey=True)
-    axes = grid_axes.ravel()
-    rows = []
-    for ax, name in zip(axes, ELEMENTS):
+    moves = {}
+    for name in ELEMENTS:
         e = dict.fromkeys(ELEMENTS, 0.0)
         e[name] = step
         moved = project(X, Y, Z, bx, e["by_bx"] * bx, e["bz_bx"] * bx, e["omega"], e["phi"],
                         e["kappa"], f)
-        dx, dy = moved.x_star - zero.x_star, moved.y_star - zero.y_star
-        largest = max(np.hypot(dx, dy).max(), 1e-12)
-        ax.quiver(x_star, y_star, dx, dy, dy, cmap="coolwarm", clim=(-largest, largest),
-                  angles="xy", scale_units="xy", scale=largest / 28, width=0.007, pivot="mid")
-        ax.set_title(LABELS[name] + f" = {step:g}", fontsize=10)
+        moves[name] = (moved.x_star - zero.x_star, moved.y_star - zero.y_star)
+    # one scale for every panel: the longest arrow of all is 0.9 grid spacings long
+    largest = max(max(np.hypot(dx, dy).max() for dx, dy in moves.values()), 1e-12)
+    spacing = 2 * half / (grid - 1)
+    scale = largest / (0.9 * spacing)                   # mm of movement per mm of picture
+    reference = float(f"{largest * 0.8:.1g}")           # a round length for the key (mm)
+    fig, grid_axes = plt.subplots(2, 3, figsize=(TEXT_WIDTH, 4.3), sharex=True, sharey=True)
+    axes = grid_axes.ravel()
+    norm = mpl.colors.Normalize(-largest, largest)
+    rows = []
+    for ax, name in zip(axes, ELEMENTS):
+        dx, dy = moves[name]
+        q = ax.quiver(x_star, y_star, dx, dy, dy, cmap="coolwarm", norm=norm, angles="xy",
+                      scale_units="xy", scale=scale, width=0.008, pivot="mid")
+        ax.set_title(LABELS[name] + f" = {step:g}", fontsize=TITLE)
         ax.set_aspect("equal")
-        ax.set_xlim(-half * 1.3, half * 1.3)
-        ax.set_ylim(-half * 1.3, half * 1.3)
+        ax.set_xlim(-half * 1.25, half * 1.25)
+        ax.set_ylim(-half * 1.25, half * 1.25)
         ax.grid(False)
         linear = getattr(coefficients, name) * step
-        rows.append({"element": name, "largest |dy| chain (mm)": np.abs(dy).max(),
-                     "largest |dy| (14) (mm)": np.abs(linear).max(),
+        rows.append({"element": name, "largest |dy|, exact chain (mm)": np.abs(dy).max(),
+                     "largest |dy|, (14) (mm)": np.abs(linear).max(),
                      "largest difference (mm)": np.abs(dy - linear).max()})
     for ax in grid_axes[:, 0]:
-        ax.set_ylabel("y* (mm)")
+        ax.set_ylabel("$y^*$ (mm)")
     for ax in grid_axes[-1]:
-        ax.set_xlabel("x* (mm)")
+        ax.set_xlabel("$x^*$ (mm)")
         ax.xaxis.set_tick_params(labelbottom=True)
     key = axes[-1]
     key.axis("off")
-    key.text(0.05, 0.5, "Each arrow: how far a point of\nthe new picture moves (enlarged,\n"
-             "each panel to its own scale).\n\nColour: the y part of the move,\n"
-             "the y-parallax (red +, blue -).", transform=key.transAxes, fontsize=9,
-             va="center")
-    fig.suptitle("How a small change of each element moves the points of the new picture",
-                 fontsize=11)
+    box = key.get_position()
+    key.quiverkey(q, box.x0 + 0.2 * box.width, box.y0 + 0.85 * box.height, reference,
+                  f"{reference:g} mm", labelpos="E", coordinates="figure",
+                  fontproperties={"size": SMALL})
+    key.text(0.05, 0.62, "arrow: how far a point moves\n(one scale in every panel)",
+             transform=key.transAxes, fontsize=SMALL, va="top")
+    bar = fig.colorbar(mpl.cm.ScalarMappable(norm=norm, cmap="coolwarm"), ax=key,
+                       orientation="horizontal", fraction=0.12, pad=0.0, anchor=(0.5, 0.25))
+    bar.set_label("colour: y-parallax (mm)", fontsize=SMALL)
+    bar.ax.tick_params(labelsize=SMALL)
     fig.tight_layout()
     return fig, pd.DataFrame(rows)
 
@@ -155,40 +181,45 @@ def neglected_terms(grid, growth, base=92.0, d=80.0):
     Right: the largest neglected part against the size of the elements, log-log, with the
     third-order remainder and the reading unit 0.001 mm.
     """
-    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4.2),
-                                      gridspec_kw={"width_ratios": [1, 1.25]})
+    fig, (left, right) = plt.subplots(1, 2, figsize=(TEXT_WIDTH, 3.3),
+                                      gridspec_kw={"width_ratios": [1, 1.1]})
     diff = grid["exact"] - grid["first"]
     lim = np.abs(diff).max()
     mesh = left.pcolormesh(grid["x_star"], grid["y_star"], diff, cmap="coolwarm",
                            vmin=-lim, vmax=lim, shading="gouraud", rasterized=True)
-    fig.colorbar(mesh, ax=left, label="exact p less (14) (mm)", shrink=0.9)
+    fig.colorbar(mesh, ax=left, label="exact $p$ less (14) (mm)", shrink=0.9)
     xs = np.array([-base, 0.0, -base, 0.0, -base, 0.0])
     ys = np.array([0.0, 0.0, d, d, -d, -d])
     left.plot(xs, ys, "ko", ms=4)
     for i, (u, v) in enumerate(zip(xs, ys)):
-        left.annotate(str(i + 1), (u, v), (u + 3, v + 4), fontsize=8)
+        left.annotate(str(i + 1), (u, v), (u + 4, v + 5), fontsize=SMALL)
     left.set_aspect("equal")
-    left.set_xlabel("x* (mm)")
-    left.set_ylabel("y* (mm)")
+    left.set_xlabel("$x^*$ (mm)")
+    left.set_ylabel("$y^*$ (mm)")
     left.grid(False)
-    left.set_title("Neglected part over the overlap, elements 0.02", fontsize=10)
+    left.set_title("Over the overlap, elements 0.02", fontsize=TITLE)
     cols = list(growth.columns)
     size = growth[cols[0]]
-    for col, style, label in ((cols[2], "o-", "exact less (14): second order"),
-                              (cols[3], "s-", "less the second-order terms too")):
+    for col, style, label in ((cols[2], "o-", "exact less (14)"),
+                              (cols[3], "s-", "less 2nd order too")):
         right.loglog(size, growth[col], style, ms=4, label=label)
-    right.loglog(size, growth[cols[1]], "^--", ms=4, color="0.5", label="the parallax (14) itself")
+    right.loglog(size, growth[cols[1]], "^--", ms=4, color="0.5", label="(14) itself")
     right.axhline(0.001, color="C3", lw=0.8, ls=":")
-    right.text(size.iloc[-1], 0.0006, "0.001 mm, the reading unit", color="C3", fontsize=8,
-               ha="right", va="top")
+    right.text(size.iloc[-1], 0.0014, "0.001 mm, the reading unit", color="C3", fontsize=SMALL,
+               ha="right", va="bottom")
     right.xaxis.set_minor_formatter(mpl.ticker.NullFormatter())
-    right.set_xticks(list(size), [f"{v:g}" for v in size])
+    right.set_xticks(list(size)[::2], [f"{v:g}" for v in size][::2], fontsize=SMALL)
     right.set_xlabel("every element (rad, or ratio)")
     right.set_ylabel("largest over the overlap (mm)")
-    right.legend(fontsize=8, loc="upper left")
-    right.set_title("Growth with the size of the elements", fontsize=10)
+    right.legend(fontsize=SMALL, loc="lower right", handlelength=1.5)
+    right.set_title("Growth with the elements", fontsize=TITLE)
     fig.tight_layout()
     return fig
+
+
+#: the methods of :func:`jerie.pair.orient_pair` as the legends name them
+METHOD_NAMES = {"flat": "flat terrain (15)", "mountain": "mountainous terrain (18)",
+                "general": "general least squares (14)"}
 
 
 def convergence(results, tolerance=None, title=None):
@@ -197,32 +228,36 @@ def convergence(results, tolerance=None, title=None):
     ``results``: a dict method -> :class:`jerie.pair.PairResult`. A log-scale line per
     method; ``tolerance`` (mm) drawn as a line when given.
     """
-    fig, ax = plt.subplots(figsize=(6.4, 3.8))
+    fig, ax = plt.subplots(figsize=(TEXT_WIDTH, 3.0))
     markers = {"flat": "o-", "mountain": "s-", "general": "^-"}
     for method, result in results.items():
         h = result.history
         ax.semilogy(h["iteration"], h["max_abs_p"], markers.get(method, "o-"), ms=4,
-                    label=f"{method} ({int(result.iterations)} increments)")
+                    label=f"{METHOD_NAMES.get(method, method)}: "
+                          f"{int(result.iterations)} approximations")
     if tolerance is not None:
         ax.axhline(tolerance, color="C3", lw=0.8, ls=":")
-        ax.text(0, tolerance * 1.3, f"{tolerance:g} mm", color="C3", fontsize=8)
+        ax.text(0, tolerance * 1.3, f"tolerance {tolerance * 1000:g} µm", color="C3",
+                fontsize=SMALL)
     ax.set_xlabel("approximation (increments added)")
     ax.set_ylabel("largest |p| left (mm)")
-    ax.legend(fontsize=9)
+    ax.legend(fontsize=SMALL)
     ax.set_title(title or "Remaining y-parallaxes, approximation after approximation",
-                 fontsize=10)
+                 fontsize=TITLE)
     fig.tight_layout()
     return fig
 
 
 def strip_plan_profile(strip, truth=None):
-    """A formed strip in plan and in profile: projection centres and points.
+    """A formed strip in plan and in profile.
 
     ``strip`` a :class:`jerie.strip.Strip`. Plan: X, Y of the points (coloured by the
     first model that holds them) and of the projection centres (triangles, named).
-    Profile: heights along X (height above the control datum = -h0 - Z), the centres
-    above the points. With ``truth`` (a synthetic strip) the true heights of the points
-    are drawn too (the truth fitted onto the strip by a similarity).
+    Profile: the height of every point above the control datum (-h0 - Z) against its
+    distance along the strip (from the first projection centre, along the line through
+    the first and the last); dotted lines mark the projection centres. With ``truth`` (a synthetic strip) the true heights too (the
+    truth fitted onto the strip by a similarity), and a third panel, the profile of the
+    height error, strip less truth, along the strip.
     """
     pts = strip.points
     centres = np.asarray(strip.centres, dtype=float)
@@ -232,19 +267,27 @@ def strip_plan_profile(strip, truth=None):
         for i in m.points:
             first_model.setdefault(strip.point_names[i], k)
     colour = [f"C{first_model.get(n, 0) % 10}" for n in pts["point"]]
-    fig, (plan, profile) = plt.subplots(2, 1, figsize=(9, 7),
-                                        gridspec_kw={"height_ratios": [1.3, 1]}, sharex=True)
-    plan.scatter(pts["X"], pts["Y"], c=colour, s=14, zorder=3)
-    plan.plot(centres[:, 0], centres[:, 1], "k^-", ms=7, lw=0.8, zorder=4)
+    axis = centres[-1, :2] - centres[0, :2]
+    axis = axis / np.hypot(*axis)
+    along = (pts[["X", "Y"]].to_numpy() - centres[0, :2]) @ axis
+    along_centres = (centres[:, :2] - centres[0, :2]) @ axis
+    height = -h0 - pts["Z"].to_numpy()
+    panels = 3 if truth is not None else 2
+    fig, axes = plt.subplots(panels, 1, figsize=(TEXT_WIDTH, 2.3 * panels),
+                             gridspec_kw={"height_ratios": [1.2] + [1] * (panels - 1)})
+    plan, profile = axes[0], axes[1]
+    plan.scatter(pts["X"], pts["Y"], c=colour, s=10, zorder=3)
+    plan.plot(centres[:, 0], centres[:, 1], "k^-", ms=6, lw=0.8, zorder=4)
     for name, (u, v, _) in zip(strip.photo_names, centres):
-        plan.annotate(name, (u, v), (u + 40, v + 60), fontsize=8)
+        plan.annotate(name, (u, v), xytext=(4, 6), textcoords="offset points", fontsize=SMALL)
+    plan.set_xlabel("X (m)")
     plan.set_ylabel("Y (m)")
     plan.set_aspect("equal", adjustable="datalim")
     plan.set_title("Plan: projection centres (triangles) and points, coloured by model",
-                   fontsize=10)
-    height = -h0 - pts["Z"].to_numpy()
-    profile.scatter(pts["X"], height, c=colour, s=14, zorder=3, label="points (strip)")
-    profile.plot(centres[:, 0], -h0 - centres[:, 2], "k^-", ms=7, lw=0.8, label="centres")
+                   fontsize=TITLE)
+    profile.scatter(along, height, c=colour, s=10, zorder=3, label="points, strip")
+    for u in along_centres:
+        profile.axvline(u, color="0.75", lw=0.6, ls=":", zorder=0)
     if truth is not None:
         from .numeric import similarity_fit
 
@@ -254,13 +297,39 @@ def strip_plan_profile(strip, truth=None):
         level = np.r_[truth.P[rows], truth.centres]
         s, R, t, _ = similarity_fit(level, found)
         fitted = s * truth.P[rows] @ R.T + t
-        order = np.argsort(fitted[:, 0])
-        profile.plot(fitted[order, 0], -h0 - fitted[order, 2], color="0.6", lw=0.8,
-                     zorder=1, label="terrain (truth)")
-    profile.set_xlabel("X along the strip (m)")
+        true_height = -h0 - fitted[:, 2]
+        profile.scatter(along, true_height, s=22, facecolors="none", edgecolors="0.4",
+                        lw=0.7, zorder=2, label="points, truth")
+        error = axes[2]
+        error.axhline(0.0, color="0.6", lw=0.6)
+        error.scatter(along, height - true_height, c=colour, s=10, zorder=3)
+        for u in along_centres:
+            error.axvline(u, color="0.75", lw=0.6, ls=":", zorder=0)
+        error.set_xlabel("distance along the strip (m)")
+        error.set_ylabel("strip less truth (m)")
+        error.set_title("Profile of the height error along the strip", fontsize=TITLE,
+                        loc="left")
+        error.set_xlim(profile.get_xlim())
+    else:
+        profile.set_xlabel("distance along the strip (m)")
     profile.set_ylabel("height above datum (m)")
-    profile.legend(fontsize=8, loc="center right", ncol=3, bbox_to_anchor=(1.0, 0.55))
-    profile.set_title("Profile: heights along the strip", fontsize=10)
+    profile.legend(fontsize=SMALL, loc="lower right", bbox_to_anchor=(1.0, 1.0), ncol=2,
+                   borderaxespad=0.1)
+    profile.set_title("Profile: heights along the strip", fontsize=TITLE, loc="left")
+    fig.tight_layout()
+    return fig
+
+
+def study_figure(plot, *args, height=3.2, **kwargs):
+    """A figure of :mod:`jerie.studies` at print size and in the book's labels: ``plot``
+    (e.g. :func:`jerie.studies.convergence.plot_convergence`) draws into one axes of
+    :data:`TEXT_WIDTH` inches; every text is put through :func:`classroom.labels.relabel_figure`."""
+    fig, ax = plt.subplots(figsize=(TEXT_WIDTH, height))
+    plot(*args, ax=ax, **kwargs)
+    relabel_figure(fig, fontsize=SMALL)
+    for a in fig.axes:
+        a.tick_params(labelsize=SMALL)
+        a.title.set_fontsize(TITLE)
     fig.tight_layout()
     return fig
 
@@ -277,7 +346,7 @@ def three_photographs(photo_format=230.0, overlap=0.60, d=80.0):
     1, 3, 5 of the model after (purple, right). The triple overlap is shaded.
     """
     s, b = photo_format, (1 - overlap) * photo_format
-    fig, ax = plt.subplots(figsize=(6.4, 3.4))
+    fig, ax = plt.subplots(figsize=(TEXT_WIDTH, 3.4))
     colours = ["tab:blue", "tab:orange", "tab:green"]
     for k in range(3):                      # photographs 1, 2, 3 along the flight line
         x0, dy = k * b, (k - 1) * 4.0       # small vertical offset only to separate the frames
@@ -301,7 +370,7 @@ def three_photographs(photo_format=230.0, overlap=0.60, d=80.0):
     ax.set_xlabel("x along the flight line (mm in the picture)")
     ax.set_ylabel("y (mm)")
     ax.set_title(f"Three photographs at {overlap * 100:g} % overlap; points of model 1 (red), "
-                 f"model 2 (purple)")
+                 f"model 2 (purple)", fontsize=TITLE)
     ax.grid(False)
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.22), ncol=4, fontsize=8)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.25), ncol=4, fontsize=SMALL)
     return fig

@@ -31,6 +31,16 @@ from derivations.symbols import UNKNOWNS, f, tex, x, x_star, y_star
 # ---------------------------------------------------------------------------------------
 
 _TAG_RE = re.compile(r"\\tag\{[^}]*\}")
+_BASE_RE = re.compile(r"(?<![\\A-Za-z])b([xyz])(?![A-Za-z])")
+_PHI_RE = re.compile(r"\\phi(?![A-Za-z])")
+
+
+def paper_glyphs(formula):
+    """A formula of the transcription in the notation of the rest of the book: the base
+    components ``bx``, ``by``, ``bz`` (which read as products) as ``b_x``, ``b_y``, ``b_z``,
+    and ``\\phi`` as ``\\varphi`` (the glyph of the prose and of :func:`derivations.symbols.tex`).
+    """
+    return _PHI_RE.sub(r"\\varphi", _BASE_RE.sub(r"b_{\1}", formula))
 
 
 def source_tex(source):
@@ -58,7 +68,7 @@ def source_tex(source):
             else:
                 out.append(r"\qquad")
         else:
-            out.append(piece.strip())
+            out.append(paper_glyphs(piece.strip()))
     return " ".join(out)
 
 
@@ -129,7 +139,7 @@ def compact(expr):
     subs = {}
     for fn in expr.atoms(sp.sin, sp.cos, sp.tan, sp.sec):
         a = fn.args[0]
-        name = sp.latex(a)
+        name = tex(a)
         s, c = sp.Symbol("s_{" + name + "}"), sp.Symbol("c_{" + name + "}")
         subs[fn] = {sp.sin: s, sp.cos: c, sp.tan: sp.Symbol("t_{" + name + "}"),
                     sp.sec: 1 / c}[fn.func]
@@ -141,7 +151,7 @@ def rotation_matrix_tex():
     from derivations.projection import rotation_matrix
 
     M = compact(rotation_matrix())
-    return (r"M = R_z(\kappa)^T R_y(\phi) R_x(\omega) = " + sp.latex(M)
+    return (r"M = R_z(\kappa)^T R_y(\varphi) R_x(\omega) = " + tex(M)
             + r",\qquad s_\alpha = \sin\alpha,\ c_\alpha = \cos\alpha")
 
 

@@ -39,9 +39,12 @@ h0 = sp.Symbol("h_0", real=True)
 dZ = sp.Symbol(r"\Delta Z", real=True)
 P1, P2, P3, P4, P5, P6 = PP = sp.symbols("P_1:7", real=True)
 
-_TEX_NAMES = {by_bx: r"\frac{by}{bx}", bz_bx: r"\frac{bz}{bx}"}
+#: how the paper's names are typeset: base components with subscripts (never "by", which
+#: reads as a product), the ratios as fractions, and phi in the one glyph of the prose (\varphi)
+_TEX_NAMES = {by_bx: r"\frac{b_y}{b_x}", bz_bx: r"\frac{b_z}{b_x}", bx: "b_x", by: "b_y",
+              bz: "b_z", phi: r"\varphi"}
 
 
 def tex(expr):
-    """LaTeX of ``expr`` with the paper's ratios shown as fractions, by/bx and bz/bx."""
+    """LaTeX of ``expr``: the ratios as fractions b_y/b_x, b_z/b_x, subscripts, \\varphi."""
     return sp.latex(expr, symbol_names=_TEX_NAMES)

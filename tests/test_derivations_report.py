@@ -96,5 +96,5 @@ def test_latex_renders():
     from derivations.parallax import parallax_equation
     from derivations.symbols import tex
     expr, _ = parallax_equation()
-    assert r"\frac{by}{bx}" in tex(expr)
+    assert r"\frac{b_y}{b_x}" in tex(expr)
     assert isinstance(sp.latex(expr), str)

@@ -99,7 +99,7 @@ def test_second_order_parts_are_the_second_order_terms():
     quad, _ = second_order_terms()
     total = sum(c * m for m, c in w.second_order_parts())
     assert sp.expand(total - quad) == 0
-    assert r"\left(\frac{bz}{bx}\right)^{2}" in w.second_order_tex()
+    assert r"\left(\frac{b_z}{b_x}\right)^{2}" in w.second_order_tex()
 
 
 def test_neglected_part_is_second_order_and_the_remainder_third():

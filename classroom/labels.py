@@ -1,0 +1,265 @@
+"""The one map from the names the code uses to the labels a reader sees.
+
+The packages name things as the paper does, in Python: ``omega``, ``by_bx``,
+``median_iterations``. What a student reads, in a table header, a legend, an axis, a
+caption, is typeset: ω, b_y/b_x, "median approximations". Every table of
+:func:`classroom.display.show_table` and every figure of :mod:`classroom.figures` looks
+its names up here (:func:`label`), and renders the label for its medium:
+
+- :func:`html` for JupyterLab and the course site (``<i>b</i><sub><i>y</i></sub>``),
+- :func:`latex` for the PDF (``$b_{y}$``; Greek letters stay Unicode text),
+- :func:`mathtext` for matplotlib (``$b_{y}$``),
+- :func:`plain` for terminals.
+
+A label is written in a small markup: Unicode text (Greek letters as ω, φ, κ: φ is the
+glyph of ``\\varphi`` in the formulas), ``a_y`` or ``a_{xy}`` a subscript and ``a^{(1)}``
+a superscript of the letter before it.
+"""
+
+from __future__ import annotations
+
+import re
+from html import escape as _escape_html
+
+__all__ = ["LABELS", "label", "html", "latex", "mathtext", "plain", "form_title",
+           "dms", "figure_text", "relabel_figure", "FIGURE_TEXT"]
+
+_ELEMENT_LABELS = {
+    "omega": "ω", "phi": "φ", "kappa": "κ", "by_bx": "b_y/b_x", "bz_bx": "b_z/b_x",
+    "by/bx": "b_y/b_x", "bz/bx": "b_z/b_x", "Phi": "Φ", "Omega": "Ω",
+}
+
+#: internal name -> typeset label (markup above). Names not listed are shown as they are
+#: (words such as "flat" or "point" need no entry); tests/test_notebooks.py checks that no
+#: table of the executed notebooks shows an identifier.
+LABELS: dict[str, str] = {
+    **_ELEMENT_LABELS,
+    # notebook 01-05: picture coordinates and the stages of (8)-(13)
+    "x*": "x^{*}", "y*": "y^{*}", "x(1)": "x^{(1)}", "y(1)": "y^{(1)}",
+    "x(2)": "x^{(2)}", "y(2)": "y^{(2)}", "x(3)": "x^{(3)}", "y(3)": "y^{(3)}",
+    "x(4)": "x^{(4)}", "y(4)": "y^{(4)}", "x(5)": "x^{(5)}", "y(5)": "y^{(5)}",
+    # notebook 08: the strip
+    "X0": "X_0 (m)", "Y0": "Y_0 (m)", "Z0": "Z_0 (m)", "bx": "b_x (m)", "by": "b_y (m)",
+    "bz": "b_z (m)", "h0": "h_0 (m)",
+    # notebook 09: the studies
+    "relief": "relief (fraction of h)",
+    "median_iterations": "median approximations",
+    "p90_iterations": "90th percentile of approximations",
+    "failures": "not converged (pairs)",
+    "diverged": "diverged (pairs)",
+    "spectral_radius_median": "median ρ",
+    "share_divergent": "share with ρ ≥ 1",
+    "element": "element",
+    "sigma": "σ (rad, ratio)",
+    "ratio_first": "first approximation (σ)",
+    "ratio_final": "final (σ)",
+    "b_spread": "spread of b_i (fraction)",
+    "max_parallax_change_um": "largest parallax change (µm)",
+    "in_precision": "in units of the precision",
+    "relief_1pct_divergent": "1 % of pairs cannot converge (ρ ≥ 1)",
+    "relief_50pct_divergent": "50 % of pairs cannot converge (ρ ≥ 1)",
+    "relief_1pct_failed": "1 % of pairs not converged",
+    "relief_50pct_failed": "50 % of pairs not converged",
+    "theta": "θ (rad)",
+    "max_angle": "largest camera tilt (rad)",
+    "mean_abs_Phi": "mean |Φ| (rad)",
+    "mean_abs_Omega": "mean |Ω| (rad)",
+    "rms_plan_m": "RMS plan (m)",
+    "rms_height_m": "RMS height (m)",
+    "rms_height_picture_um": "RMS height in the picture (µm)",
+    "points": "model points",
+    "elements": "elements of picture 2 (× f)",
+    "base": "base, (21) corrected",
+    "base_printed": "base, (21) as printed",
+    "theta_worst": "θ, worst model (rad)",
+    "theta_median": "θ, median model (rad)",
+    "quantity": "quantity",
+    # notebook 10: the cross-check
+    "scenario": "points",
+    "solution": "solution",
+    "max": "largest |solution − truth|",
+    "wrong": "wrong root (pairs)",
+    "missing": "no solution (pairs)",
+    "se_median": "median standard error (rad)",
+    "ratio_rms": "RMS (solution − coplanarity)/se",
+    "ratio_median": "median |solution − coplanarity|/se",
+    "gross": "off by more than 10 se (pairs)",
+    "coplanarity": "coplanarity",
+    "opencv_ransac": "OpenCV RANSAC",
+    "opencv_lmeds": "OpenCV LMedS",
+    "opencv_magsac": "OpenCV MAGSAC++",
+    "paper": "paper's method",
+    "six points": "six points",
+    "six + 10 points": "six + 10 points",
+    # notebook 11: accuracy along a strip
+    "n": "models n",
+    "last_along_m": "last model, along (m)",
+    "last_across_m": "last model, across (m)",
+    "last_plan_m": "last model, plan (m)",
+    "last_height_m": "last model, height (m)",
+    "strip_plan_m": "whole strip, plan (m)",
+    "strip_height_m": "whole strip, height (m)",
+    "component": "component",
+    "exponent_2_30": "p, n = 2…30",
+    "se_2_30": "se (2…30)",
+    "exponent_10_30": "p, n = 10…30",
+    "se_10_30": "se (10…30)",
+    "double_first_controlled_10_30": "double sum, n = 10…30",
+    "double_first_controlled_misfit": "double sum, misfit",
+    "hallert_10_30": "Hallert, n = 10…30",
+    "hallert_shape_misfit": "Hallert, misfit",
+    "along": "along", "across": "across", "height": "height", "plan": "plan",
+}
+
+#: the texts of the study figures of :mod:`jerie.studies` (drawn there for the command
+#: line), as the book prints them; :func:`relabel_figure` puts them in
+FIGURE_TEXT: dict[str, str] = {
+    "theta = sqrt(Phi^2 + Omega^2), rad": r"$\theta = \sqrt{\Phi^2 + \Omega^2}$ (rad)",
+    "neglected part in the picture, um": "neglected part in the picture (µm)",
+    "measuring precision 5 um": "measuring precision 5 µm",
+    "elements of picture 2 (x f)": "elements of picture 2 (× f)",
+    "flat: % of pairs with rho >= 1": "flat: % of pairs with ρ ≥ 1",
+    "n^1.5 (double summation)": r"$n^{1.5}$ (double summation)",
+    "RMS(weighted - unweighted) / sigma": "RMS(weighted − unweighted)/σ",
+    "std / std with six points": "standard deviation / with six points",
+    "RMS(solution - coplanarity) / se": "RMS(solution − coplanarity)/se",
+    "RMS error, m (last model)": "RMS error, last model (m)",
+    "RMS error, m (whole strip)": "RMS error, whole strip (m)",
+    "number of models n": "number of models $n$",
+    "5-10 % (section 7)": "5–10 % (section 7)",
+    "relief, % of the flying height (peak to peak)": "relief (% of the flying height, peak to peak)",
+}
+
+_SCRIPT_RE = re.compile(r"([^\s_^/|(),]?)([_^])(\{[^}]*\}|[^\s{}/|(),])")
+_GREEK = set("αβγδεζηθικλμνξοπρστυφχψωΓΔΘΛΞΠΣΦΨΩ")
+
+
+def label(name) -> str:
+    """The label of ``name`` (markup), or ``str(name)`` when the map has none."""
+    return LABELS.get(str(name), str(name))
+
+
+def _parts(text):
+    """Split markup into (text, base, kind, script) pieces: kind '_' or '^'."""
+    pos = 0
+    for m in _SCRIPT_RE.finditer(text):
+        yield text[pos:m.start()], m.group(1), m.group(2), m.group(3).strip("{}")
+        pos = m.end()
+    yield text[pos:], "", "", ""
+
+
+def _italic(v):
+    return f"<i>{v}</i>" if v.isascii() and v.isalpha() else v
+
+
+def html(markup) -> str:
+    """Markup as HTML: a letter with its script in italics, ``<sub>``/``<sup>``."""
+    out = []
+    for text, base, kind, script in _parts(str(markup)):
+        out.append(_escape_html(text, quote=False))
+        if kind:
+            tag = "sub" if kind == "_" else "sup"
+            b = _escape_html(base, quote=False)
+            s = _escape_html(script, quote=False)
+            out.append(f"{_italic(b)}<{tag}>{_italic(s)}</{tag}>")
+    return "".join(out)
+
+
+def latex(markup) -> str:
+    """Markup as LaTeX text: a Latin letter with its script in math (``$b_{y}$``), a Greek
+    one as text with the script in math (``ω$_{1}$``); everything else escaped."""
+    from .display import latex_escape
+
+    out = []
+    for text, base, kind, script in _parts(str(markup)):
+        out.append(latex_escape(text, math=False))
+        if kind:
+            inner = script if script.isascii() else r"\text{" + script + "}"
+            if base in _GREEK or not base.isascii():
+                out.append(latex_escape(base, math=False) + f"${kind}{{{inner}}}$")
+            else:
+                out.append(f"${base}{kind}{{{inner}}}$")
+    return "".join(out)
+
+
+def mathtext(markup) -> str:
+    """Markup as a matplotlib string (mathtext for the scripts, Unicode text otherwise)."""
+    out = []
+    for text, base, kind, script in _parts(str(markup)):
+        out.append(text.replace("$", r"\$"))
+        if kind:
+            if base in _GREEK or not base.isascii():
+                out.append(base + f"${kind}{{{script}}}$")
+            else:
+                out.append(f"${base}{kind}{{{script}}}$")
+    return "".join(out)
+
+
+def plain(markup) -> str:
+    """Markup as plain text: the braces of the scripts taken out (``x^(1)``, ``b_y``)."""
+    return "".join(text + (base + kind + script if kind else "")
+                   for text, base, kind, script in _parts(str(markup)))
+
+
+_FORM_RE = re.compile(r"^M(\d+) ([A-Za-z]+)(?:_(\d+))?$")
+
+
+def form_title(name: str) -> str:
+    """The short name of a computing form as a person writes it: ``"M1 Approximation_1"``
+    -> ``"Model 1, approximation 1"``, ``"M2 Transfer"`` -> ``"Model 2, transfer"``;
+    other names (``"Readings"``) unchanged."""
+    m = _FORM_RE.match(name)
+    if not m:
+        return name
+    model, what, k = m.groups()
+    return f"Model {model}, {what.lower()}" + (f" {k}" if k else "")
+
+
+def dms(radians: float, decimals: int = 1) -> str:
+    """An angle in radians as degrees, minutes and seconds, zero-padded: ``-0°01′05.3″``."""
+    import math
+
+    sign = "−" if radians < 0 else ""
+    seconds = round(abs(math.degrees(radians)) * 3600, decimals)
+    d, rest = divmod(seconds, 3600)
+    m, s = divmod(rest, 60)
+    width = 3 + decimals if decimals else 2
+    s_text = f"{s:0{width}.{decimals}f}"
+    return f"{sign}{int(d)}°{int(m):02d}′{s_text}″"
+
+
+def figure_text(text: str) -> str:
+    """A text of a figure as the book prints it: a whole text of :data:`FIGURE_TEXT` or
+    :data:`LABELS`, or each part of ``"a, b"`` / ``"a: b"`` that is (legend entries such as
+    ``"paper, six points"``); anything else unchanged."""
+    if text in FIGURE_TEXT:
+        return FIGURE_TEXT[text]
+    if text in LABELS:
+        return mathtext(LABELS[text])
+    for sep in (", ", ": "):
+        if sep in text:
+            parts = text.split(sep)
+            new = [figure_text(p) for p in parts]
+            if new != parts:
+                return sep.join(new)
+    return text
+
+
+def relabel_figure(fig, fontsize=8):
+    """Put every text of ``fig`` through the maps (:func:`figure_text`): axis labels,
+    titles, tick labels, legend entries and titles; legend lettering at least ``fontsize``."""
+    for ax in fig.axes:
+        for t in (ax.xaxis.label, ax.yaxis.label, ax.title):
+            t.set_text(figure_text(t.get_text()))
+        ticks = [t.get_text() for t in ax.get_xticklabels()]
+        new = [figure_text(t) for t in ticks]
+        if new != ticks:
+            ax.set_xticks(ax.get_xticks(), new)
+        legend = ax.get_legend()
+        if legend is not None:
+            for t in legend.get_texts():
+                t.set_text(figure_text(t.get_text()))
+                t.set_fontsize(max(fontsize, t.get_fontsize()))
+            title = legend.get_title()
+            title.set_fontsize(max(fontsize, title.get_fontsize()))
+    return fig
