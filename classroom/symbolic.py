@@ -146,6 +146,13 @@ def compact(expr):
     return expr.xreplace(subs)
 
 
+def matrix_tex(M, decimals=6):
+    """A numeric matrix (numpy) as a LaTeX ``pmatrix`` with fixed decimals (no "-0.000")."""
+    rows = [" & ".join(f"{v:.{decimals}f}" if abs(v) >= 0.5 * 10 ** -decimals
+                       else f"{0:.{decimals}f}" for v in row) for row in np.asarray(M, float)]
+    return r"\begin{pmatrix}" + r" \\ ".join(rows) + r"\end{pmatrix}"
+
+
 def rotation_matrix_tex():
     """(7): ``M = R_z(kappa)^T R_y(phi) R_x(omega)`` written out, s = sin, c = cos."""
     from derivations.projection import rotation_matrix
