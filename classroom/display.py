@@ -178,15 +178,32 @@ def _header(name: Any, target: str) -> str:
     return _cell(str(name), 0, target, "")
 
 
-def _rendered(df: pd.DataFrame, decimals, index: bool, na_rep: str, target: str):
-    """``df`` as a frame of strings for ``target``, headers relabelled."""
+def _column_units(df: pd.DataFrame, units) -> dict:
+    """The unit of each column from ``units``: None, one unit for every float column, or
+    a {column: unit} dict."""
+    if units is None:
+        return {}
+    if isinstance(units, Mapping):
+        unknown = [c for c in units if c not in df.columns]
+        if unknown:
+            raise KeyError(f"show_table: units given for unknown columns {unknown!r}")
+        return dict(units)
+    return {c: str(units) for c in df.columns
+            if pd.api.types.is_float_dtype(df[c].dtype)}
+
+
+def _rendered(df: pd.DataFrame, decimals, index: bool, na_rep: str, target: str,
+              units=None):
+    """``df`` as a frame of strings for ``target``, headers relabelled (and their units)."""
     cols = _column_decimals(df, decimals)
+    unit_of = _column_units(df, units)
     body = {}
     for j, c in enumerate(df.columns):
         n = cols.get(c)
         body[j] = [_cell(v, n, target, na_rep) for v in df[c]]
     out = pd.DataFrame(body)
-    out.columns = pd.Index([_header(c, target) for c in df.columns])
+    out.columns = pd.Index([_header(c, target) + (f" ({unit_of[c]})" if c in unit_of else "")
+                            for c in df.columns])
     if index:
         out.index = pd.Index([_cell(v, None, target, na_rep) for v in df.index],
                              name=None if df.index.name is None
@@ -231,6 +248,7 @@ def table_bundle(
     *,
     index: bool = True,
     na_rep: str = "",
+    units: str | Mapping | None = None,
 ) -> dict[str, str]:
     """The mimebundle ``show_table`` displays: {'text/html', 'text/latex', 'text/plain'}.
 
@@ -249,6 +267,9 @@ def table_bundle(
         Show the row labels (default True).
     na_rep : str
         How missing values print (default: empty).
+    units : str or dict, optional
+        Put into the headers: one unit for every float column (``units="mm"``), or
+        ``{column: unit}``. Column names are shown through :mod:`classroom.labels`.
     """
     from pandas.io.formats.style import Styler
 
@@ -275,7 +296,8 @@ def table_bundle(
             df = df.reset_index()
             index = False
         numeric = [_is_numeric_column(df[c]) for c in df.columns]
-        shown = {t: _rendered(df, decimals, index, na_rep, t) for t in ("html", "latex", "plain")}
+        shown = {t: _rendered(df, decimals, index, na_rep, t, units)
+                 for t in ("html", "latex", "plain")}
         # numbers right-aligned (fixed decimals per column: the decimal points align)
         align = "".join("r" if k else "l" for k in numeric)
         html_styler = shown["html"].style
@@ -322,6 +344,7 @@ def show_table(
     *,
     index: bool = True,
     na_rep: str = "",
+    units: str | Mapping | None = None,
 ) -> None:
     """Display a table for JupyterLab and for the PDF handout alike.
 
@@ -332,7 +355,8 @@ def show_table(
     from IPython.display import display
 
     display(
-        table_bundle(data, decimals=decimals, caption=caption, index=index, na_rep=na_rep),
+        table_bundle(data, decimals=decimals, caption=caption, index=index, na_rep=na_rep,
+                     units=units),
         raw=True,
     )
 

@@ -41,6 +41,9 @@ LABELS: dict[str, str] = {
     "x (mm)": "x (mm)", "x* (mm)": "x^{*} (mm)", "y* (mm)": "y^{*} (mm)",
     "shifted by bx": "shifted by b_x", "shifted by by": "shifted by b_y",
     "shifted by bz": "shifted by b_z", "turned by κ: x*, y*": "turned by κ: x^{*}, y^{*}",
+    "x(5), y(5)": "x^{(5)}, y^{(5)}", "x(4), y(4)": "x^{(4)}, y^{(4)}",
+    "x(3), y(3)": "x^{(3)}, y^{(3)}", "x(1), y(1)": "x^{(1)}, y^{(1)}",
+    "y(1) - y": "y^{(1)} − y",
     # notebook 08: the strip
     "X0": "X_0 (m)", "Y0": "Y_0 (m)", "Z0": "Z_0 (m)", "bx": "b_x (m)", "by": "b_y (m)",
     "bz": "b_z (m)", "h0": "h_0 (m)",

@@ -105,8 +105,8 @@ def round_trip(pair) -> pd.DataFrame:
 
 def round_trip_differences(pair) -> pd.DataFrame:
     """Each stage of the reduction (8)-(13) against the same stage of the forward chain
-    (2)-(7) of the true object points: the largest |difference| over the points (mm),
-    written in powers of ten (a string: it is of the order of 1e-14)."""
+    (2)-(7) of the true object points: the largest |difference| over the points (mm; of
+    the order of 1e-14)."""
     e = pair.elements
     r = reduce(pair.x_star, pair.y_star, pair.x, e.omega, e.phi, e.kappa, e.by_bx, e.bz_bx,
                pair.f)
@@ -121,7 +121,7 @@ def round_trip_differences(pair) -> pd.DataFrame:
         diff = max(np.abs(np.asarray(reduced[0]) - forward[0]).max(),
                    np.abs(np.asarray(reduced[1]) - forward[1]).max())
         rows.append({"stage": stage, "reduction against forward chain": eq,
-                     "largest |difference| (mm)": f"{float(diff):.1e}"})
+                     "largest |difference| (mm)": float(diff)})
     return pd.DataFrame(rows)
 
 

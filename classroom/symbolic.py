@@ -146,6 +146,48 @@ def compact(expr):
     return expr.xreplace(subs)
 
 
+def printed_shape(expr, angle):
+    """A quotient of sines and cosines of ``angle``, as the paper prints it: numerator and
+    denominator divided by the cosine term of the denominator (``f cos(phi)``), sines over
+    cosines written tan, a lone 1/cos written sec. Returns the two parts as an unevaluated
+    quotient (it prints as the paper's fraction; ``sp.simplify(result - expr) == 0``).
+    An expression without such a denominator is returned as it is.
+    """
+    num, den = sp.fraction(sp.together(expr))
+    c = sp.expand(den).coeff(sp.cos(angle))
+    if c == 0:
+        return expr
+    scale = c * sp.cos(angle)
+
+    def over(e):
+        e = sp.expand(sp.expand(e / scale).subs(sp.sin(angle), sp.tan(angle) * sp.cos(angle)))
+        return e.subs(sp.cos(angle), 1 / sp.sec(angle))
+
+    top, bottom = over(num), over(den)
+    if bottom == 1:
+        return top
+    return sp.Mul(top, sp.Pow(bottom, -1, evaluate=False), evaluate=False)
+
+
+def reductions_in_printed_shape():
+    """(9) and (10) as derived (:mod:`derivations.reduction`) and rewritten by
+    :func:`printed_shape` into the shape the paper prints: an aligned block, a line each,
+    ``lhs = derived = rewritten``; and the list of (rewritten, derived) expressions."""
+    from derivations.reduction import omega_inverse, phi_inverse
+    from derivations.symbols import omega, phi, x4, x5, y4, y5, x3, y3
+
+    cases = [("9", x4, phi_inverse(x5, y5)[0], phi), ("9", y4, phi_inverse(x5, y5)[1], phi),
+             ("10", x3, omega_inverse(x4, y4)[0], omega),
+             ("10", y3, omega_inverse(x4, y4)[1], omega)]
+    lines, labels, pairs = [], [], []
+    for eq, lhs, derived, angle in cases:
+        shaped = printed_shape(derived, angle)
+        pairs.append((shaped, derived))
+        lines.append(tex(lhs) + " = " + tex(derived) + r" = " + tex(shaped))
+        labels.append(f"({eq})")
+    return aligned(lines, labels), pairs
+
+
 def matrix_tex(M, decimals=6):
     """A numeric matrix (numpy) as a LaTeX ``pmatrix`` with fixed decimals (no "-0.000")."""
     rows = [" & ".join(f"{v:.{decimals}f}" if abs(v) >= 0.5 * 10 ** -decimals
@@ -175,14 +217,43 @@ _SUBSCRIPTED = re.compile(r"([A-Za-z]+)_(\w+)")
 _GREEK_NAMES = {"omega", "phi", "kappa", "Omega", "Phi"}
 
 
+_PART_TOKEN = re.compile(r"([xy])\((\d)\)|([xy])\*|\bb([xyz])\b|\b(omega|phi|kappa|Omega|Phi)\b")
+
+
+def _part_symbol(m):
+    stage, n, star, base, greek = m.groups()
+    if stage:
+        return f"{stage}^{{({n})}}"
+    if star:
+        return f"{star}^{{*}}"
+    if base:
+        return f"b_{{{base}}}"
+    return r"\varphi" if greek == "phi" else "\\" + greek
+
+
 def part_tex(part):
     """The name of a formula's part as LaTeX math: ``v_4`` as v with subscript 4,
-    ``omega_1`` as omega_1 (Greek), anything else as ``\\text{...}``."""
-    m = _SUBSCRIPTED.fullmatch(str(part))
+    ``omega_1`` as omega_1 (Greek), ``x(5)`` as x^(5), ``y*``, ``bx``, ``by/bx`` as the
+    symbols; words between them as ``\\text{...}``."""
+    part = str(part)
+    m = _SUBSCRIPTED.fullmatch(part)
     if m:
         name, sub = m.groups()
-        return ("\\" + name if name in _GREEK_NAMES else name) + "_{" + sub + "}"
-    return r"\text{" + _text(part) + "}"
+        if name == "phi":
+            name = "varphi"
+        return ("\\" + name if name in _GREEK_NAMES | {"varphi"} else name) + "_{" + sub + "}"
+    out, pos = [], 0
+    for m in _PART_TOKEN.finditer(part):
+        gap = part[pos:m.start()]
+        if gap in ("/", " = "):
+            out.append(gap)
+        elif gap:
+            out.append(r"\text{" + _text(gap) + "}")
+        out.append(_part_symbol(m))
+        pos = m.end()
+    if pos < len(part):
+        out.append(r"\text{" + _text(part[pos:]) + "}")
+    return "".join(out)
 
 
 def comparison_tex(record, lines=None):
@@ -356,9 +427,10 @@ def reason(record, width=70):
 
 #: What each line of Appendix 1 does to the one before (as the errata table says).
 APPENDIX_OPERATIONS = {
-    "1": "(3), (4): x(3) from x(1)", "2": "line 1 inverted", "3": "(11) put in",
-    "4": "multiplied out", "5 (12)": "x(1) grouped: (12)", "6": "(4), the y line",
-    "7": "line 6 times (1 - bz/Z)", "8": "(2): -f Y/Z = y(1)", "9": "line 8 solved for y(1)",
+    "1": "(3), (4): $x^{(3)}$ from $x^{(1)}$", "2": "line 1 inverted", "3": "(11) put in",
+    "4": "multiplied out", "5 (12)": "$x^{(1)}$ grouped: (12)", "6": "(4), the y line",
+    "7": "line 6 times $(1 - b_z/Z)$", "8": "(2): $-f\\,Y/Z = y^{(1)}$",
+    "9": "line 8 solved for $y^{(1)}$",
     "10 (13)": "(11) put in: (13)",
 }
 

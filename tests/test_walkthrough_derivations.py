@@ -18,8 +18,11 @@ def test_source_tex_is_one_formula_for_every_printed_entry():
         assert t.count("{") == t.count("}"), (eq, part, t)
     assert w.source_tex(r"b = x - x^{(1)}$$ applies instead of $$b = x - x^*") == \
         r"b = x - x^{(1)} \quad\text{applies instead of}\quad b = x - x^*"
+    # the base components subscripted (never "bx", a product), \varphi the one phi
     assert w.source_tex(r"Z = bx \cdot \frac{f}{x - x^{(1)}} \tag{11}") == \
-        r"Z = bx \cdot \frac{f}{x - x^{(1)}}"
+        r"Z = b_{x} \cdot \frac{f}{x - x^{(1)}}"
+    assert w.source_tex(r"\frac{by}{bx} \tan \phi") == r"\frac{b_{y}}{b_{x}} \tan \varphi"
+    assert w.source_tex(r"a \cdot b$$ applies by $$c") == r"a \cdot b \quad\text{applies by}\quad c"
     assert w.source_tex("Following development in series").startswith(r"\text{")
 
 
@@ -132,7 +135,9 @@ def test_exact_parallax_of_jerie_is_that_of_the_derivation():
 def test_part_names_typeset_in_math():
     assert w.part_tex("v_4") == "v_{4}"
     assert w.part_tex("omega_2") == r"\omega_{2}"
-    assert w.part_tex("y(3) via y(2)") == r"\text{y(3) via y(2)}"
+    assert w.part_tex("y(3) via y(2)") == r"y^{(3)}\text{ via }y^{(2)}"
+    assert w.part_tex("by/bx") == r"b_{y}/b_{x}"
+    assert w.part_tex("phi_1") == r"\varphi_{1}"
     assert w.part_tex("Wolf & DeWitt") == r"\text{Wolf \& DeWitt}"
     # no underscore is left inside \text{} of any comparison (MathJax shows it raw)
     import re
