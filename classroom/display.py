@@ -82,6 +82,21 @@ def _html_escape(text: str) -> str:
     )
 
 
+def html_with_math(text: str) -> str:
+    """``text`` escaped for HTML, its ``$...$`` spans as ``<span class="math">\\(...\\)</span>``:
+    the inline math of Sphinx pages, which MathJax typesets on the course site and in
+    JupyterLab (a bare ``$`` in an HTML output would stay a dollar sign)."""
+    text = str(text)
+    out, pos = [], 0
+    for m in _INLINE_MATH_RE.finditer(text):
+        out.append(_html_escape(text[pos:m.start()]))
+        out.append('<span class="math notranslate nohighlight">\\('
+                   + _html_escape(m.group(0)[1:-1]) + "\\)</span>")
+        pos = m.end()
+    out.append(_html_escape(text[pos:]))
+    return "".join(out)
+
+
 def _is_number(v: Any) -> bool:
     return isinstance(v, numbers.Real) and not isinstance(v, bool)
 
@@ -166,7 +181,7 @@ def _cell(v: Any, n: int | None, target: str, na_rep: str) -> str:
         text = labels.label(text)
         return {"html": labels.html, "latex": labels.latex, "plain": labels.plain}[target](text)
     if target == "html":
-        return _html_escape(text)
+        return html_with_math(text)
     if target == "latex":
         return latex_escape(text)
     return text
@@ -314,7 +329,7 @@ def table_bundle(
         else:
             align = "l" + align
         if caption:
-            html_styler = html_styler.set_caption(_html_escape(caption))
+            html_styler = html_styler.set_caption(html_with_math(caption))
         html = html_styler.set_uuid(_next_uuid()).to_html()
         latex = _latex_table(latex_styler, len(df), caption, column_format=align)
         plain = shown["plain"].to_string(index=index)

@@ -44,6 +44,9 @@ LABELS: dict[str, str] = {
     "x(5), y(5)": "x^{(5)}, y^{(5)}", "x(4), y(4)": "x^{(4)}, y^{(4)}",
     "x(3), y(3)": "x^{(3)}, y^{(3)}", "x(1), y(1)": "x^{(1)}, y^{(1)}",
     "y(1) - y": "y^{(1)} − y",
+    "size": "every element (rad, or ratio)",
+    "largest |exact - (14)| (mm)": "largest |exact − (14)| (mm)",
+    "largest |exact - (14) - 2nd order| (mm)": "largest |exact − (14) − 2nd order| (mm)",
     # notebook 08: the strip
     "X0": "X_0 (m)", "Y0": "Y_0 (m)", "Z0": "Z_0 (m)", "bx": "b_x (m)", "by": "b_y (m)",
     "bz": "b_z (m)", "h0": "h_0 (m)",
