@@ -198,11 +198,8 @@ def _column_units(df: pd.DataFrame, units) -> dict:
     a {column: unit} dict."""
     if units is None:
         return {}
-    if isinstance(units, Mapping):
-        unknown = [c for c in units if c not in df.columns]
-        if unknown:
-            raise KeyError(f"show_table: units given for unknown columns {unknown!r}")
-        return dict(units)
+    if isinstance(units, Mapping):       # one dict may serve several tables: absent columns
+        return {c: u for c, u in units.items() if c in df.columns}
     return {c: str(units) for c in df.columns
             if pd.api.types.is_float_dtype(df[c].dtype)}
 
@@ -284,7 +281,9 @@ def table_bundle(
         How missing values print (default: empty).
     units : str or dict, optional
         Put into the headers: one unit for every float column (``units="mm"``), or
-        ``{column: unit}``. Column names are shown through :mod:`classroom.labels`.
+        ``{column: unit}`` (columns the table does not have are passed over, so that one
+        dict such as :data:`classroom.labels.ELEMENT_UNITS` serves every table of
+        elements). Column names are shown through :mod:`classroom.labels`.
     """
     from pandas.io.formats.style import Styler
 

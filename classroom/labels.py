@@ -22,7 +22,7 @@ import re
 from html import escape as _escape_html
 
 __all__ = ["LABELS", "label", "html", "latex", "mathtext", "plain", "form_title",
-           "dms", "figure_text", "relabel_figure", "FIGURE_TEXT"]
+           "dms", "ELEMENT_UNITS", "figure_text", "relabel_figure", "FIGURE_TEXT"]
 
 _ELEMENT_LABELS = {
     "omega": "ω", "phi": "φ", "kappa": "κ", "by_bx": "b_y/b_x", "bz_bx": "b_z/b_x",
@@ -138,6 +138,10 @@ FIGURE_TEXT: dict[str, str] = {
     "5-10 % (section 7)": "5–10 % (section 7)",
     "relief, % of the flying height (peak to peak)": "relief (% of the flying height, peak to peak)",
 }
+
+#: the units of the five elements, for the headers of tables of elements (ratios have none)
+ELEMENT_UNITS: dict[str, str] = {"omega": "rad", "phi": "rad", "kappa": "rad",
+                                 "ω": "rad", "φ": "rad", "κ": "rad"}
 
 _SCRIPT_RE = re.compile(r"([^\s_^/|(),]?)([_^])(\{[^}]*\}|[^\s{}/|(),])")
 _GREEK = set("αβγδεζηθικλμνξοπρστυφχψωΓΔΘΛΞΠΣΦΨΩ")
