@@ -156,9 +156,40 @@ def _column_decimals(df: pd.DataFrame, decimals) -> dict:
     return out
 
 
+#: a number already written as text (the computing forms write their own digits), and an
+#: angle written d°m'"s" by them
+_NUMBER_TEXT = re.compile(r"^-?\d+(?:\.\d+)?$")
+_DMS_TEXT = re.compile(r"""^(-?)(\d+)°(\d+)['′](\d+)(\.\d+)?["″]$""")
+#: names of the code that may stand as words in a table's text ("(8) kappa")
+_IDENTIFIER_WORD = re.compile(r"(?<![\w$\\])(omega|phi|kappa|Omega|Phi|by_bx|bz_bx|by/bx|bz/bx|"
+                              r"[XYZ]0)(?!\w)")
+
+
 def _is_numeric_column(col: pd.Series) -> bool:
-    values = [v for v in col if not _missing(v)]
-    return bool(values) and all(_is_number(v) for v in values)
+    """Numbers, or numbers and angles already written as text: right-aligned."""
+    values = [v for v in col if not _missing(v) and v != ""]
+    return bool(values) and all(
+        _is_number(v) or (isinstance(v, str) and (_NUMBER_TEXT.match(v) or _DMS_TEXT.match(v)))
+        for v in values)
+
+
+def _word_label(m) -> str:
+    """The label of a name standing as a word in a text (a coordinate name without the
+    unit its column header carries)."""
+    from . import labels
+
+    name = m.group(1)
+    return name[0] + "_0" if name in ("X0", "Y0", "Z0") else labels.label(name)
+
+
+def dms_text(text: str) -> str:
+    """An angle the forms write ``-0°47'1"`` as the book prints it: minutes and seconds
+    zero-padded, with primes: ``-0°47′01″``; any other text unchanged."""
+    m = _DMS_TEXT.match(text)
+    if not m:
+        return text
+    sign, d, minutes, seconds, fraction = m.groups()
+    return f"{sign}{d}°{int(minutes):02d}′{int(seconds):02d}{fraction or ''}″"
 
 
 def _cell(v: Any, n: int | None, target: str, na_rep: str) -> str:
@@ -168,6 +199,8 @@ def _cell(v: Any, n: int | None, target: str, na_rep: str) -> str:
 
     if _missing(v):
         return na_rep
+    if isinstance(v, (bool, np.bool_)):
+        return "yes" if v else "no"
     if _is_number(v):
         if n is None:
             if isinstance(v, numbers.Integral) or float(v).is_integer():
@@ -176,10 +209,15 @@ def _cell(v: Any, n: int | None, target: str, na_rep: str) -> str:
                 n = _auto_decimals([v])
         minus = {"html": "\u2212", "latex": "$-$", "plain": "-"}[target]
         return _number_text(v, n, minus)
-    text = str(v)
+    text = dms_text(str(v))
+    render = {"html": labels.html, "latex": labels.latex, "plain": labels.plain}[target]
     if text in labels.LABELS:
-        text = labels.label(text)
-        return {"html": labels.html, "latex": labels.latex, "plain": labels.plain}[target](text)
+        return render(labels.label(text))
+    if (_NUMBER_TEXT.match(text) or _DMS_TEXT.match(text)) and text.startswith("-"):
+        return {"html": "\u2212", "latex": "$-$", "plain": "-"}[target] + text[1:]
+    if _IDENTIFIER_WORD.search(text) and "_" not in _IDENTIFIER_WORD.sub("", text) \
+            and "$" not in text:
+        return render(_IDENTIFIER_WORD.sub(_word_label, text))
     if target == "html":
         return html_with_math(text)
     if target == "latex":
@@ -435,9 +473,23 @@ def setup_notebook(*, dpi: int = 110) -> None:
 
 def show_form(form, desk=None, extra=3):
     """Display a form in a notebook (HTML and LaTeX, via :func:`show_table`)."""
-    from jerie.hand.forms import display_frame
+    from .labels import formula_markup
 
     for frame in form.frames():
-        shown = display_frame(form, frame, desk, extra)
-        show_table(shown, caption=form.title if frame is form.frames()[0] else None,
-                   index=frame is form.body)
+        show_table(form_frame(form, frame, desk, extra), caption=formula_markup(form.title)
+                   if frame is form.frames()[0] else None, index=frame is form.body)
+
+
+def form_frame(form, frame, desk=None, extra=3):
+    """A frame of a computing form as written (:func:`jerie.hand.forms.display_frame`),
+    its column names and quantities typeset (:func:`classroom.labels.formula_markup`:
+    ``1 - bz/bx·x/f`` as $1 - b_z/b_x\\cdot x/f$)."""
+    from jerie.hand.forms import display_frame
+
+    from .labels import LABELS, formula_markup
+
+    shown = display_frame(form, frame, desk, extra)
+    shown = shown.rename(columns=lambda c: c if c in LABELS else formula_markup(c))
+    if "quantity" in shown.columns:
+        shown["quantity"] = [q if q in LABELS else formula_markup(q) for q in shown["quantity"]]
+    return shown

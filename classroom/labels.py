@@ -22,7 +22,7 @@ import re
 from html import escape as _escape_html
 
 __all__ = ["LABELS", "label", "html", "latex", "mathtext", "plain", "form_title",
-           "dms", "ELEMENT_UNITS", "figure_text", "relabel_figure", "FIGURE_TEXT"]
+           "dms", "formula_markup", "ELEMENT_UNITS", "figure_text", "relabel_figure", "FIGURE_TEXT"]
 
 _ELEMENT_LABELS = {
     "omega": "ω", "phi": "φ", "kappa": "κ", "by_bx": "b_y/b_x", "bz_bx": "b_z/b_x",
@@ -212,6 +212,145 @@ def plain(markup) -> str:
     """Markup as plain text: the braces of the scripts taken out (``x^(1)``, ``b_y``)."""
     return "".join(text + (base + kind + script if kind else "")
                    for text, base, kind, script in _parts(str(markup)))
+
+
+# a token of a formula in a text: a stage x(4), a measured y*, a base component bx, a
+# subscripted name b_3, a Greek name, a function, a single-letter symbol of the paper, a
+# number, an operator or a bracket
+_MATH_TOKEN = re.compile(
+    r"[xy]\(\d\)'?|[xy]\*|b[xyz]'?(?![a-z])|(?:[A-Za-z]|omega|phi|kappa)_\w+'?|"
+    r"(?:omega|phi|kappa|Omega|Phi|lambda|sec|tan|sin|cos|det)\*?(?![a-z])|"
+    r"P\u0304|[·φωκΦΩΣ]|"
+    r"(?<![A-Za-z])[XYZxyfkKpPbduvq](?![A-Za-z(])|\d+|\^-?\d+|[-+/=^()|]")
+_GREEK_TEX = {"·": r"\cdot ", "φ": r"\varphi ", "ω": r"\omega ", "κ": r"\kappa ",
+              "Φ": r"\Phi ", "Ω": r"\Omega ", "Σ": r"\Sigma ", "P\u0304": r"\overline{P}",
+              "omega": r"\omega", "phi": r"\varphi", "kappa": r"\kappa", "Omega": r"\Omega",
+              "Phi": r"\Phi", "lambda": r"\lambda", "sec": r"\sec", "tan": r"\tan",
+              "sin": r"\sin", "cos": r"\cos", "det": r"\det"}
+
+
+def _token_tex(t):
+    prime = "'" if t.endswith("'") else ""
+    t = t.rstrip("'")
+    m = re.fullmatch(r"([xy])\((\d)\)", t)
+    if m:
+        return f"{m[1]}^{{({m[2]})}}" + prime
+    if re.fullmatch(r"[xy]\*", t):
+        return t[0] + "^*" + prime
+    if re.fullmatch(r"b[xyz]", t):
+        return f"b_{t[1]}{prime}"
+    m = re.fullmatch(r"([A-Za-z]+)_(\w+)", t)
+    if m:
+        return f"{_GREEK_TEX.get(m[1], m[1])}_{{{m[2]}}}{prime}"
+    if t.endswith("*") and t[:-1] in _GREEK_TEX:
+        return _GREEK_TEX[t[:-1]] + "^*"
+    if t in _GREEK_TEX:
+        return _GREEK_TEX[t] + (" " if t in ("sec", "tan", "sin", "cos", "det") else "")
+    m = re.fullmatch(r"\^(-?\d+)", t)
+    if m:
+        return f"^{{{m[1]}}}"
+    return t + prime
+
+
+def _math_runs(text):
+    """``text`` with every run of formula tokens (two or more, or one symbol) as $...$."""
+    out, pos = [], 0
+    pieces = list(re.finditer(r"\S+|\s+", text))
+    run = []
+
+    def flush():
+        if not run:
+            return
+        words = [w for w in run if w.strip()]
+        if not words:
+            out.append("".join(run))
+            run.clear()
+            return
+        plain = "".join(run).strip()
+        lead = "".join(run)[:len("".join(run)) - len("".join(run).lstrip())]
+        tail = "".join(run)[len("".join(run).rstrip()):]
+        # a bracket opened before the formula or closed after it is text
+        for j in range(1, len(words)):        # "p_3 (f_i": the bracket opens a new formula
+            rest = " ".join(words[j:])
+            if words[j].startswith("(") and rest.count("(") > rest.count(")"):
+                head, run[:] = words[:j], []
+                out.append(lead)
+                run.extend(" ".join(head).split(" "))
+                flush()
+                out.append(" ")
+                run.extend([" ".join(words[j:])])
+                words = list(words[j:])
+                lead = ""
+                plain = " ".join(words)
+                break
+        if plain.count("(") > plain.count(")") and words[0].startswith("("):
+            lead += "("
+            words[0] = words[0][1:]
+        if plain.count(")") > plain.count("(") and words[-1].endswith(")"):
+            tail = ")" + tail
+            words[-1] = words[-1][:-1]
+        words = [w for w in words if w]
+        if not words:
+            out.append(lead + tail)
+            run.clear()
+            return
+        plain = " ".join(words)
+        # numbers, brackets and operators alone ("1 (101-102)", "3-6") stay text
+        if not re.search(r"[A-Za-z\u0370-\u03ff]", plain):
+            out.append("".join(run))
+        else:
+            tex = " ".join("".join(_token_tex(t.group(0)) for t in _MATH_TOKEN.finditer(w))
+                           for w in words)
+            out.append(lead + "$" + tex + "$" + tail)
+        run.clear()
+
+    for k, m in enumerate(pieces):
+        w = m.group(0)
+        if w.isspace():
+            run.append(w)
+            continue
+        trail = w[len(w.rstrip(",;:.")):]
+        core = w[:len(w) - len(trail)]
+        lead = ""
+        previous = pieces[k - 2].group(0) if k >= 2 else ""
+        english_by = core == "by" and not (previous.endswith(",") or previous in "-+=/")
+        reference = re.fullmatch(r"\(\d+[a-e]?\)", core)        # "(21)": an equation
+        if core and not english_by and not reference and \
+                "".join(t.group(0) for t in _MATH_TOKEN.finditer(core)) == core:
+            if lead:
+                flush()
+                out.append(lead)
+            run.append(core)
+            if trail:
+                flush()
+                out.append(trail)
+            continue
+        # a word that is not a formula ends the run (its leading spaces stay with the text)
+        spaces = []
+        while run and run[-1].isspace():
+            spaces.append(run.pop())
+        flush()
+        out.extend(reversed(spaces))
+        out.append(w)
+    spaces = []
+    flush()
+    return "".join(out)
+
+
+def formula_markup(text: str) -> str:
+    """``text`` (a reason of the errata, a column of a computing form) with its formulas
+    as ``$...$`` math: ``Y - bz`` as $Y - b_z$, ``x(4) + f tan phi`` as
+    $x^{(4)} + f \\tan\\varphi$, ``1 - bz/bx·x/f`` as $1 - b_z/b_x\\cdot x/f$. Words stay
+    text; a quoted garble of the transcription ('kappa omega') is typeset inside its
+    quotation marks."""
+    parts = re.split(r"((?<![\w*'])'.*?'(?=[\s,;:)]|$))", str(text))
+    out = []
+    for part in parts:
+        if len(part) >= 2 and part.startswith("'") and part.endswith("'"):
+            out.append("‘" + _math_runs(part[1:-1]) + "’")
+        else:
+            out.append(_math_runs(part))
+    return "".join(out)
 
 
 _FORM_RE = re.compile(r"^M(\d+) ([A-Za-z]+)(?:_(\d+))?$")

@@ -511,16 +511,19 @@ def desk_beside_float64(desk_run, float_run, form, columns) -> pd.DataFrame:
     ``desk_run``, ``float_run``: :class:`jerie.hand.forms.Computation` of the same data;
     ``form`` the form's name; ``columns`` the body columns to set side by side. A row per
     point: each column as the desk computer wrote it, as float64 has it, and float64 less
-    desk.
+    desk (the headers typeset: ``$x^{(1)}$ desk``).
     """
+    from .labels import formula_markup
+
     d, f = desk_run.form(form).body, float_run.form(form).body
     out = pd.DataFrame({"point": list(d.index)})
     for c in columns:
         desk_values = np.array([float(v) for v in d[c]])
         float_values = np.array([float(v) for v in f[c]])
-        out[f"{c} desk"] = desk_values
-        out[f"{c} float64"] = float_values
-        out[f"{c} difference"] = float_values - desk_values
+        name = formula_markup(c)
+        out[f"{name} desk"] = desk_values
+        out[f"{name} float64"] = float_values
+        out[f"{name} difference"] = float_values - desk_values
     return out
 
 
@@ -558,25 +561,28 @@ def workbook_cells(workbook, sheet, coordinates) -> pd.DataFrame:
 
 def form_parts(form, desk=None, max_columns=8):
     """A computing form as tables that fit a printed page: its constants (if any), then
-    its rows in groups of at most ``max_columns`` columns (the point names repeated).
+    its rows in groups of at most ``max_columns`` columns (the point names repeated),
+    column names and captions typeset (:func:`classroom.display.form_frame`).
 
     Returns a list of (caption, DataFrame of the values as written: strings), for
     :func:`classroom.display.show_table`; the first caption is the form's title.
     """
-    from jerie.hand.forms import display_frame
+    from .display import form_frame
+    from .labels import form_title, formula_markup
 
     out = []
+    title = formula_markup(form.title)
     if form.head is not None:
-        out.append((form.title, display_frame(form, form.head, desk)))
+        out.append((title, form_frame(form, form.head, desk)))
     if form.body is not None:
-        shown = display_frame(form, form.body, desk)
+        shown = form_frame(form, form.body, desk)
         columns = list(shown.columns)
         chunks = [columns[i:i + max_columns] for i in range(0, len(columns), max_columns)]
         for n, chunk in enumerate(chunks, start=1):
-            caption = form.title if not out and n == 1 else None
+            caption = title if not out and n == 1 else None
             if len(chunks) > 1:
                 caption = (caption + f" (columns, part {n} of {len(chunks)})" if caption
-                           else f"{form.name}, part {n} of {len(chunks)}")
+                           else f"{form_title(form.name)}, part {n} of {len(chunks)}")
             out.append((caption, shown[chunk].reset_index()))
     return out
 
