@@ -30,7 +30,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-__all__ = ["setup_notebook", "show_table", "table_bundle", "latex_escape"]
+__all__ = ["setup_notebook", "show_table", "table_bundle", "show_text", "text_bundle",
+           "show_form", "form_frame", "latex_escape", "html_with_math", "dms_text"]
 
 #: Tables with more rows than this become a ``longtable`` (may break across pages;
 #: not shrunk to the line width). Shorter ones are a ``tabular`` shrunk when too wide.
@@ -411,6 +412,23 @@ def show_table(
                      units=units),
         raw=True,
     )
+
+
+def text_bundle(text: str) -> dict[str, str]:
+    """The mimebundle :func:`show_text` displays: a paragraph with ``$...$`` math as
+    ``text/html`` (the math as Sphinx's inline math, typeset by MathJax), ``text/latex``
+    (the math as LaTeX math, the rest escaped) and ``text/plain``."""
+    return {"text/html": "<p>" + html_with_math(text) + "</p>",
+            "text/latex": latex_escape(text) + "\n",
+            "text/plain": str(text)}
+
+
+def show_text(text: str) -> None:
+    """Display a paragraph of text with ``$...$`` formulas, for JupyterLab, the course site
+    and the PDF alike (e.g. a reason of the errata, :func:`classroom.symbolic.reason_markdown`)."""
+    from IPython.display import display
+
+    display(text_bundle(text), raw=True)
 
 
 def setup_notebook(*, dpi: int = 110) -> None:

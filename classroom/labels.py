@@ -49,7 +49,8 @@ LABELS: dict[str, str] = {
     "largest |exact - (14) - 2nd order| (mm)": "largest |exact − (14) − 2nd order| (mm)",
     # notebook 08: the strip
     "X0": "X_0 (m)", "Y0": "Y_0 (m)", "Z0": "Z_0 (m)", "bx": "b_x (m)", "by": "b_y (m)",
-    "bz": "b_z (m)", "h0": "h_0 (m)",
+    "bz": "b_z (m)", "h0": "h_0 (m)", "iterations": "approximations",
+    "left": "left photograph", "right": "right photograph",
     # notebook 09: the studies
     "relief": "relief (fraction of h)",
     "median_iterations": "median approximations",
@@ -220,7 +221,7 @@ def plain(markup) -> str:
 _MATH_TOKEN = re.compile(
     r"[xy]\(\d\)'?|[xy]\*|b[xyz]'?(?![a-z])|(?:[A-Za-z]|omega|phi|kappa)_\w+'?|"
     r"(?:omega|phi|kappa|Omega|Phi|lambda|sec|tan|sin|cos|det)\*?(?![a-z])|"
-    r"P\u0304|[·φωκΦΩΣ]|"
+    r"P\u0304|[·φωκΦΩΣ]|[hXYZ]0(?!\w)|"
     r"(?<![A-Za-z])[XYZxyfkKpPbduvq](?![A-Za-z(])|\d+|\^-?\d+|[-+/=^()|]")
 _GREEK_TEX = {"·": r"\cdot ", "φ": r"\varphi ", "ω": r"\omega ", "κ": r"\kappa ",
               "Φ": r"\Phi ", "Ω": r"\Omega ", "Σ": r"\Sigma ", "P\u0304": r"\overline{P}",
@@ -246,6 +247,8 @@ def _token_tex(t):
         return _GREEK_TEX[t[:-1]] + "^*"
     if t in _GREEK_TEX:
         return _GREEK_TEX[t] + (" " if t in ("sec", "tan", "sin", "cos", "det") else "")
+    if re.fullmatch(r"[hXYZ]0", t):
+        return t[0] + "_0"
     m = re.fullmatch(r"\^(-?\d+)", t)
     if m:
         return f"^{{{m[1]}}}"

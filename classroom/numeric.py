@@ -421,12 +421,12 @@ def first_model_summary(strip) -> pd.DataFrame:
     """
     first, m = strip.first, strip.models[0]
     lev = first.levelling
-    rows = [("approximate bx (m)", float(first.bx0)),
+    rows = [("approximate $b_x$ (m)", float(first.bx0)),
             ("scale from spatial distances", float(first.scale)),
-            ("bx (m)", float(m.bx)), ("by (m)", float(m.by)), ("bz (m)", float(m.bz))]
+            ("$b_x$ (m)", float(m.bx)), ("$b_y$ (m)", float(m.by)), ("$b_z$ (m)", float(m.bz))]
     if lev is not None:
         rows += [("Φ (rad)", float(lev.Phi)), ("Ω (rad)", float(lev.Omega)),
-                 ("h0 (m)", float(lev.h0)), ("height adjustments", float(lev.iterations))]
+                 ("$h_0$ (m)", float(lev.h0)), ("height adjustments", int(lev.iterations))]
     return pd.DataFrame(rows, columns=["quantity", "value"])
 
 
@@ -463,11 +463,11 @@ def scale_transfer_table(strip, observations, k) -> pd.DataFrame:
     for t in model.transfer:
         Z_known = float(previous.Z[position[model.points[t]]]) - float(strip.centres[k][2])
         b = float(x3[t] - x1[t])
-        out.append({"point": names[t], "Z known (m)": Z_known, "x - x(1) (mm)": b,
-                    "bx by (19) (m)": Z_known * b / strip.f})
+        out.append({"point": names[t], "$Z$ known (m)": Z_known, "$x - x^{(1)}$ (mm)": b,
+                    "$b_x$ by (19) (m)": Z_known * b / strip.f})
     table = pd.DataFrame(out)
-    table.loc[len(table)] = {"point": "least squares", "Z known (m)": np.nan,
-                             "x - x(1) (mm)": np.nan, "bx by (19) (m)": float(model.bx)}
+    table.loc[len(table)] = {"point": "least squares", "$Z$ known (m)": np.nan,
+                             "$x - x^{(1)}$ (mm)": np.nan, "$b_x$ by (19) (m)": float(model.bx)}
     return table
 
 

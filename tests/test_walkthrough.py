@@ -165,10 +165,10 @@ def test_strip_helpers_on_a_noise_free_strip(strip_and_truth):
     assert largest[["dX (m)", "dY (m)", "dZ (m)"]].to_numpy().max() < 1e-6 * truth.flying_height
     summary = dict(zip(*w.first_model_summary(strip).T.to_numpy()))
     assert summary["scale from spatial distances"] == pytest.approx(1.0, abs=1e-9)
-    assert summary["bx (m)"] == pytest.approx(float(strip.models[0].bx))
+    assert summary["$b_x$ (m)"] == pytest.approx(float(strip.models[0].bx))
     assert np.abs(w.control_residuals(strip)["v (m)"]).max() < 1e-6
     transfer = w.scale_transfer_table(strip, truth.observations, k=1)
     assert transfer.iloc[-1]["point"] == "least squares"
-    per_point = transfer["bx by (19) (m)"].to_numpy()
+    per_point = transfer["$b_x$ by (19) (m)"].to_numpy()
     assert np.allclose(per_point, float(strip.models[1].bx), rtol=1e-9)
     assert len(transfer) == len(strip.models[1].transfer) + 1
