@@ -342,11 +342,11 @@ def table_bundle(
         plain = df.to_string(na_rep=na_rep)
     elif isinstance(data, pd.DataFrame):
         df = data
-        if (index and df.columns.nlevels == 1 and df.columns.name is None
-                and all(name is not None for name in df.index.names)
-                and not set(df.index.names) & set(df.columns)):
+        if (index and df.columns.nlevels == 1 and df.index.nlevels == 1
+                and df.index.name is not None and df.index.name not in set(df.columns)):
             # a named index ("point") becomes the first column: one header row, not two
-            df = df.reset_index()
+            # (the name of the columns, if any, is not printed)
+            df = df.rename_axis(columns=None).reset_index()
             index = False
         numeric = [_is_numeric_column(df[c]) for c in df.columns]
         shown = {t: _rendered(df, decimals, index, na_rep, t, units)

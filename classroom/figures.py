@@ -323,14 +323,32 @@ def strip_plan_profile(strip, truth=None):
 def study_figure(plot, *args, height=3.2, **kwargs):
     """A figure of :mod:`jerie.studies` at print size and in the book's labels: ``plot``
     (e.g. :func:`jerie.studies.convergence.plot_convergence`) draws into one axes of
-    :data:`TEXT_WIDTH` inches; every text is put through :func:`classroom.labels.relabel_figure`."""
+    :data:`TEXT_WIDTH` inches; every text is put through
+    :func:`classroom.labels.relabel_figure`, and the legends of all axes are gathered into
+    one below the plot (where they cover no line)."""
     fig, ax = plt.subplots(figsize=(TEXT_WIDTH, height))
     plot(*args, ax=ax, **kwargs)
     relabel_figure(fig, fontsize=SMALL)
+    handles, labels, title = [], [], None
     for a in fig.axes:
         a.tick_params(labelsize=SMALL)
         a.title.set_fontsize(TITLE)
+        legend = a.get_legend()
+        if legend is not None:
+            if legend.get_title().get_text():
+                title = legend.get_title().get_text()
+            handles += legend.legend_handles
+            labels += [t.get_text() for t in legend.get_texts()]
+            legend.remove()
     fig.tight_layout()
+    if handles:
+        ncol = 4 if len(handles) > 6 else 3 if len(handles) in (3, 5, 6) else min(2, len(handles))
+        rows = -(-len(handles) // ncol) + (1 if title else 0)
+        legend = fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=SMALL,
+                            title=title, title_fontsize=SMALL, frameon=False)
+        share = (0.08 + 0.2 * rows) / height          # the legend's height, in inches
+        fig.tight_layout(rect=(0, share, 1, 1))
+        legend.set_bbox_to_anchor((0.5, 0.0), transform=fig.transFigure)
     return fig
 
 

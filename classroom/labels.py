@@ -81,8 +81,9 @@ LABELS: dict[str, str] = {
     "elements": "elements of picture 2 (× f)",
     "base": "base, (21) corrected",
     "base_printed": "base, (21) as printed",
-    "theta_worst": "θ, worst model (rad)",
-    "theta_median": "θ, median model (rad)",
+    "theta_worst_rad": "θ, worst model (rad)", "theta_worst_deg": "θ, worst model (°)",
+    "theta_median_rad": "θ, median model (rad)", "theta_median_deg": "θ, median model (°)",
+    "case": "points used",
     "quantity": "quantity",
     # notebook 10: the cross-check
     "scenario": "points",
@@ -383,6 +384,9 @@ def dms(radians: float, decimals: int = 1) -> str:
     return f"{sign}{int(d)}°{int(m):02d}′{s_text}″"
 
 
+_IDENTIFIER = re.compile(r"[A-Za-z]+_\w+|omega|phi|kappa|Phi|Omega")
+
+
 def figure_text(text: str) -> str:
     """A text of a figure as the book prints it: a whole text of :data:`FIGURE_TEXT` or
     :data:`LABELS`, or each part of ``"a, b"`` / ``"a: b"`` that is (legend entries such as
@@ -394,7 +398,7 @@ def figure_text(text: str) -> str:
     for sep in (", ", ": "):
         if sep in text:
             parts = text.split(sep)
-            new = [figure_text(p) for p in parts]
+            new = [figure_text(p) if _IDENTIFIER.fullmatch(p) else p for p in parts]
             if new != parts:
                 return sep.join(new)
     return text
