@@ -342,7 +342,8 @@ def study_figure(plot, *args, height=3.2, **kwargs):
             legend.remove()
     fig.tight_layout()
     if handles:
-        ncol = 4 if len(handles) > 6 else 3 if len(handles) in (3, 5, 6) else min(2, len(handles))
+        longest = max(len(t) for t in labels)
+        ncol = max(1, min(4, len(handles), int(TEXT_WIDTH // (0.065 * longest + 0.55))))
         rows = -(-len(handles) // ncol) + (1 if title else 0)
         legend = fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=SMALL,
                             title=title, title_fontsize=SMALL, frameon=False)
