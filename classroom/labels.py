@@ -222,8 +222,8 @@ def plain(markup) -> str:
 _MATH_TOKEN = re.compile(
     r"[xy]\(\d\)'?|[xy]\*|b[xyz]'?(?![a-z])|(?:[A-Za-z]|omega|phi|kappa)_\w+'?|"
     r"(?:omega|phi|kappa|Omega|Phi|lambda|sec|tan|sin|cos|det)\*?(?![a-z])|"
-    r"P\u0304|[·φωκΦΩΣ]|[hXYZ]0(?!\w)|"
-    r"(?<![A-Za-z])[XYZxyfkKpPbduvq](?![A-Za-z(])|\d+|\^-?\d+|[-+/=^()|]")
+    r"P\u0304|[·φωκΦΩΣ]|[hXYZ]0(?!\w)|R[xyz]\((?:omega|phi|kappa)\)|R[123](?!\w)|\^T|"
+    r"(?<![A-Za-z])[XYZxyfkKpPbduvqMR]'?(?![A-Za-z(])|\d+|\^-?\d+|[-+/=^()|]")
 _GREEK_TEX = {"·": r"\cdot ", "φ": r"\varphi ", "ω": r"\omega ", "κ": r"\kappa ",
               "Φ": r"\Phi ", "Ω": r"\Omega ", "Σ": r"\Sigma ", "P\u0304": r"\overline{P}",
               "omega": r"\omega", "phi": r"\varphi", "kappa": r"\kappa", "Omega": r"\Omega",
@@ -248,6 +248,13 @@ def _token_tex(t):
         return _GREEK_TEX[t[:-1]] + "^*"
     if t in _GREEK_TEX:
         return _GREEK_TEX[t] + (" " if t in ("sec", "tan", "sin", "cos", "det") else "")
+    m = re.fullmatch(r"R([xyz])\((\w+)\)", t)
+    if m:
+        return f"R_{m[1]}({_GREEK_TEX[m[2]]})"
+    if re.fullmatch(r"R[123]", t):
+        return f"R_{t[1]}"
+    if t == "^T":
+        return "^T"
     if re.fullmatch(r"[hXYZ]0", t):
         return t[0] + "_0"
     m = re.fullmatch(r"\^(-?\d+)", t)

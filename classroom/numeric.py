@@ -323,6 +323,11 @@ def misprints_on_a_photograph(values=None) -> pd.DataFrame:
     exact_bz = float((R @ np.array([v["bx'"], v["by'"], v["bz'"]]))[2])
     rows.append(("(21)", "bz", "bz of the base turned by Φ, Ω (m)", printed, derived,
                  exact_bz))
+    from .labels import formula_markup
+    from .symbolic import part_tex
+
+    rows = [(eq, "$" + part_tex(part) + "$", formula_markup(quantity), *rest)
+            for eq, part, quantity, *rest in rows]
     return pd.DataFrame(rows, columns=["eq.", "formula", "quantity", "printed", "derived",
                                        "exact"])
 

@@ -26,6 +26,8 @@ from derivations import errata
 from derivations.printed import PRINTED
 from derivations.symbols import UNKNOWNS, f, tex, x, x_star, y_star
 
+from .labels import formula_markup
+
 # ---------------------------------------------------------------------------------------
 # LaTeX
 # ---------------------------------------------------------------------------------------
@@ -247,12 +249,19 @@ def part_tex(part):
         gap = part[pos:m.start()]
         if gap in ("/", " = "):
             out.append(gap)
+        elif re.fullmatch(r"\s*[A-Za-z]\s*", gap):
+            out.append(gap.strip())
         elif gap:
             out.append(r"\text{" + _text(gap) + "}")
         out.append(_part_symbol(m))
         pos = m.end()
-    if pos < len(part):
-        out.append(r"\text{" + _text(part[pos:]) + "}")
+    rest = part[pos:]
+    if re.fullmatch(r"\s*[A-Za-z]", rest):            # "x", "... = y": a symbol
+        out.append(rest.strip())
+    elif re.fullmatch(r"i = [\d, ]+| = [A-Za-z]", rest):   # "i = 1, 2", "... = y"
+        out.append(rest)
+    elif rest:
+        out.append(r"\text{" + _text(rest) + "}")
     return "".join(out)
 
 
@@ -308,7 +317,8 @@ def errata_overview():
 
     group = {eq: name for name, eqs in GROUPS for eq in eqs}
     return pd.DataFrame(
-        [{"eq.": c.equation, "formula": c.part, "what is checked": c.checked,
+        [{"eq.": c.equation, "formula": "$" + part_tex(c.part) + "$",
+          "what is checked": formula_markup(c.checked),
           "verdict": c.verdict, "part of the paper": group[c.equation]}
          for c in errata.CHECKS])
 
@@ -397,6 +407,22 @@ def counterexample_table(records, points=False):
             row["at"] = ", ".join(f"{k} = {v}" for k, v in sorted(cx["at"].items()))
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def counterexample_markdown(records):
+    """The sample points of the counterexamples, a line per misprint, typeset:
+    ``(4) $y^{(3)}$: $Y = 147/89$, ...`` (for :func:`classroom.display.show_text`)."""
+    from .labels import formula_markup
+
+    out = []
+    for r in records:
+        cx = r.get("counterexample")
+        if r["verdict"] != "misprint" or not cx:
+            continue
+        at = ", ".join(f"${k} = {v}$" if k.startswith("\\") else formula_markup(f"{k} = {v}")
+                       for k, v in sorted(cx["at"].items()))   # "\Delta Z" is LaTeX already
+        out.append(f"({r['equation']}) ${part_tex(r['part'])}$: " + (at or "no free symbols"))
+    return out
 
 
 def counterexample_points(records, width=70):

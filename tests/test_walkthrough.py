@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from classroom import numeric as w
+from classroom.symbolic import part_tex
 from jerie.approximate import bases_and_d, mountain_terrain
 from jerie.parallax import ELEMENTS, Elements, six_point_coefficients
 from jerie.projection import project, standard_position
@@ -101,7 +102,11 @@ def test_weighting_changes_nothing_measurable(mountain_pair):
 
 
 def test_misprints_fail_on_a_photograph():
-    t = w.misprints_on_a_photograph().set_index(["eq.", "formula"])
+    t = w.misprints_on_a_photograph()
+    # the formulas are named as typeset ($y^{(3)}$), the part names of the errata mapped
+    t["formula"] = t["formula"].map({"$" + part_tex(p) + "$": p for p in
+                                     ("y(3)", "y(3) via y(2)", "v_4", "u", "v_i", "bz")})
+    t = t.set_index(["eq.", "formula"])
     for key in [("(4)", "y(3)"), ("(4)", "y(3) via y(2)")]:
         row = t.loc[key]
         assert row["derived"] == pytest.approx(row["exact"], abs=1e-9)
