@@ -53,3 +53,125 @@ def test_the_rule_catches_definitions_and_skips_magics():
     nodes = [n for n in ast.walk(ast.parse(python_of(source))) if isinstance(n, FORBIDDEN)]
     assert sorted(type(n).__name__ for n in nodes) == ["AsyncFunctionDef", "ClassDef",
                                                       "FunctionDef"]
+
+
+# ---------------------------------------------------------------------------------------
+# The printed page (the course book is built from these notebooks by Sphinx + myst-nb):
+# plumbing out of print, figures captioned and referenced, numbers glued, works cited
+# ---------------------------------------------------------------------------------------
+
+import json  # noqa: E402
+import re  # noqa: E402
+
+#: the citation keys agreed with the build (book/references.bib)
+CITATION_KEYS = {"jerie1958", "wolf2014", "hallert1960", "schroeder", "gracie1965",
+                 "bachmann1946", "baarda1968", "hartley2004", "opencv"}
+#: calls that draw a figure of classroom.figures
+FIGURE_CALLS = re.compile(r"\b(figure_1|parallax_patterns|three_photographs|neglected_terms|"
+                          r"strip_plan_profile|study_figure)\(|\bconvergence\(results")
+#: calls that only display (tables, forms, text, glued numbers)
+PLUMBING_CALLS = re.compile(r"\b(show_table|show_form|show_text|glue)\(")
+OUT_OF_PRINT = {"remove-input", "remove-cell"}
+#: notebook 06 is edited by the errata work in parallel: its prose (and so its boxes and
+#: exercise marks) is left to that merge
+PROSE_PENDING = {"06-errata.ipynb"}
+
+
+def _cells(path, kind):
+    return [(i, c) for i, c in enumerate(nbformat.read(path, as_version=4).cells)
+            if c.cell_type == kind]
+
+
+def _markdown(path):
+    return "\n".join(c.source for _, c in _cells(path, "markdown"))
+
+
+def _tags(cell):
+    return set(cell.metadata.get("tags", []))
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_set_up_and_display_plumbing_are_out_of_print(path):
+    cells = _cells(path, "code")
+    assert OUT_OF_PRINT & _tags(cells[0][1]), f"{path.name}: the set-up cell is printed"
+    printed = [i for i, c in cells if PLUMBING_CALLS.search(c.source)
+               and not OUT_OF_PRINT & _tags(c)]
+    assert not printed, f"{path.name}: cells {printed} print display plumbing"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_every_figure_is_captioned_named_and_referenced(path):
+    number = path.name[:2]
+    text = _markdown(path)
+    for i, c in _cells(path, "code"):
+        figure = c.metadata.get("mystnb", {}).get("figure")
+        if not FIGURE_CALLS.search(c.source):
+            assert figure is None, f"{path.name} cell {i}: figure metadata on no figure"
+            continue
+        assert figure, f"{path.name} cell {i} draws a figure without a caption"
+        assert len(figure.get("caption", "")) > 40, (path.name, i, figure)
+        assert re.fullmatch(rf"fig-{number}-[a-z0-9-]+", figure.get("name", "")), figure
+        assert "_" not in re.sub(r"\$[^$]*\$", "", figure["caption"]), figure   # no identifier
+        assert f"{{numref}}`{figure['name']}`" in text, \
+            f"{path.name}: {figure['name']} is never referenced from the text"
+        assert OUT_OF_PRINT & _tags(c), f"{path.name} cell {i}: the figure's code is printed"
+
+
+def test_figure_names_are_unique_across_the_book():
+    names = [c.metadata["mystnb"]["figure"]["name"] for path in NOTEBOOKS
+             for _, c in _cells(path, "code") if "mystnb" in c.metadata]
+    assert len(names) == len(set(names)) and len(names) >= 10, names
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_glued_numbers_are_defined_and_named_by_the_notebook(path):
+    number = path.name[:2]
+    used = set(re.findall(r"\{glue:\w+\}`([^`:]+)", _markdown(path)))
+    code = "\n".join(c.source for _, c in _cells(path, "code"))
+    defined = set(re.findall(r'glue\(\s*"([^"]+)"', code))
+    prefixes = re.findall(r'glue\(\s*f"([^"{]+)\{', code)          # glue(f"02-{name}", ...)
+    missing = [u for u in used if u not in defined and not any(u.startswith(p) for p in prefixes)]
+    assert not missing, f"{path.name}: glued in the text but never glued in code: {missing}"
+    assert all(u.startswith(number + "-") for u in used), (path.name, used)
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_citations_use_the_agreed_keys_and_names_are_spelled_right(path):
+    text = _markdown(path)
+    keys = {k.strip() for group in re.findall(r"\{cite:[pt]\}`([^`]+)`", text)
+            for k in group.split(",")}
+    assert keys <= CITATION_KEYS, keys - CITATION_KEYS
+    assert "Dewitt" not in json.dumps(nbformat.read(path, as_version=4))
+    if "DeWitt" in text:
+        assert "{cite:p}`wolf2014`" in text or "{cite:t}`wolf2014`" in text
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_one_glyph_for_phi(path):
+    """φ in the prose is \\varphi's glyph; the formulas use \\varphi too (and SymPy's
+    output does: derivations.symbols.tex)."""
+    assert not re.search(r"\\phi(?![A-Za-z])", _markdown(path)), path.name
+
+
+@pytest.mark.parametrize("path", [p for p in NOTEBOOKS if p.name not in PROSE_PENDING],
+                         ids=lambda p: p.name)
+def test_a_try_it_box_and_exercises_that_say_when_they_need_a_kernel(path):
+    text = _markdown(path)
+    if path.name.startswith("01"):
+        assert "{admonition} Try it in JupyterLab" in text
+    else:
+        assert "```{admonition} Try it in JupyterLab\n:class: tip" in text, path.name
+    exercises = text.split("## Exercises", 1)[-1]
+    if "## Exercises" in text and "`" in exercises:
+        assert "*(JupyterLab)*" in exercises, path.name
+
+
+def test_the_sympy_output_uses_the_glyphs_of_the_prose():
+    import sympy as sp
+
+    from derivations.symbols import bx, by_bx, bz_bx, phi, tex
+
+    out = tex(phi + by_bx * bx + bz_bx)
+    assert r"\varphi" in out and r"\frac{b_y}{b_x}" in out and "b_x" in out
+    assert r"\phi" not in out.replace(r"\varphi", "") and "by" not in out
+    assert tex(sp.Symbol("q")) == "q"

@@ -146,3 +146,79 @@ def test_tables_have_a_latex_form(handout_build, path):
         f"{path.name}: cells {plain} display tables without a LaTeX form (they would print "
         "as plain text in the handout); use classroom.display.show_table(df, decimals=...)"
     )
+
+
+# ---------------------------------------------------------------------------------------
+# The executed notebooks: what the book prints is typeset
+# ---------------------------------------------------------------------------------------
+
+import re  # noqa: E402
+
+_TABLE = re.compile(r"\\toprule\n(.*?)\n\\midrule\n(.*?)\n\\bottomrule", re.S)
+_CAPTION = re.compile(r"\\jerietablecaption\{(.*)\}")
+_MATH = re.compile(r"\$[^$]*\$")
+
+
+def _outputs(nb):
+    for i, cell in enumerate(nb.cells, start=1):
+        if cell.cell_type == "code":
+            for out in cell.get("outputs", []):
+                yield i, cell, out
+
+
+def _latex_tables(nb):
+    for i, _, out in _outputs(nb):
+        latex = "".join(out.get("data", {}).get("text/latex", ""))
+        if "\\toprule" in latex:
+            m = _TABLE.search(latex)
+            caption = _CAPTION.search(latex)
+            yield i, (caption.group(1) if caption else ""), m.group(1), m.group(2)
+
+
+@pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
+def test_table_headers_and_captions_show_no_identifier(handout_build, path):
+    """Every header goes through classroom.labels: no escaped underscore (an identifier
+    such as median_iterations) outside math, in any table header or caption."""
+    nb = _executed(handout_build, path)
+    found = [(i, text) for i, caption, header, _ in _latex_tables(nb)
+             for text in (caption, header) if "\\_" in _MATH.sub("", text)]
+    assert not found, f"{path.name}: identifiers in table headers or captions: {found}"
+
+
+@pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
+def test_no_e_notation_in_tables(handout_build, path):
+    nb = _executed(handout_build, path)
+    found = [(i, row) for i, _, _, body in _latex_tables(nb) for row in body.splitlines()
+             if re.search(r"\d[eE][-+]?\d", _MATH.sub("", row))]
+    assert not found, f"{path.name}: e-notation in a table: {found}"
+
+
+@pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
+def test_every_glued_number_is_glued(handout_build, path):
+    """Each {glue:text}`NN-name` of the text is recorded by the executed notebook."""
+    nb = _executed(handout_build, path)
+    used = {m for c in nb.cells if c.cell_type == "markdown"
+            for m in re.findall(r"\{glue:\w+\}`([^`:]+)", c.source)}
+    glued = {out.get("metadata", {}).get("scrapbook", {}).get("name") for _, _, out in
+             _outputs(nb)}
+    assert used <= glued, f"{path.name}: never glued: {sorted(used - glued)}"
+    numbers = [out["data"]["application/papermill.record/text/plain"] for _, _, out in
+               _outputs(nb) if "application/papermill.record/text/plain" in out.get("data", {})]
+    assert not [n for n in numbers if n.startswith(("np.", "array("))], numbers
+
+
+@pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
+def test_every_figure_output_has_its_caption(handout_build, path):
+    nb = _executed(handout_build, path)
+    uncaptioned = [i for i, cell, out in _outputs(nb) if "image/png" in out.get("data", {})
+                   and not cell.metadata.get("mystnb", {}).get("figure", {}).get("caption")]
+    assert not uncaptioned, f"{path.name}: figures without a caption in cells {uncaptioned}"
+
+
+@pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
+def test_printed_output_shows_no_python_repr(handout_build, path):
+    nb = _executed(handout_build, path)
+    found = [(i, "".join(out.get("text", ""))[:80]) for i, _, out in _outputs(nb)
+             if out.get("output_type") == "stream"
+             and re.search(r"\{'|array\(|np\.float|<[\w.]+ object", "".join(out.get("text", "")))]
+    assert not found, f"{path.name}: Python reprs printed: {found}"
