@@ -53,6 +53,26 @@ _LATEX_SPECIALS_RE = re.compile("|".join(re.escape(k) for k in _LATEX_SPECIALS))
 _INLINE_MATH_RE = re.compile(r"(?<!\\)\$(?:[^$\\]|\\.)+?(?<!\\)\$")
 
 
+_SUPERSCRIPTS = str.maketrans("⁰¹²³⁴⁵⁶⁷⁸⁹⁻", "0123456789-")
+_SUBSCRIPTS = str.maketrans("₀₁₂₃₄₅₆₇₈₉", "0123456789")
+#: characters the handouts' text font (CMU Serif) does not have, as LaTeX math
+_MATH_FOR = {"′": "$'$", "″": "$''$", "≥": r"$\geq$", "≤": r"$\leq$", "ᵀ": "$^{T}$"}
+_UNICODE_RE = re.compile(r"[⁰¹²³⁴⁵⁶⁷⁸⁹⁻]+|[₀₁₂₃₄₅₆₇₈₉]+|[′″≥≤ᵀ]")
+
+
+def _unicode_for_latex(text: str) -> str:
+    """Superscript and subscript digits, primes, ≥ and ≤ (which CMU Serif lacks) as math."""
+    def one(m):
+        t = m.group(0)
+        if t in _MATH_FOR:
+            return _MATH_FOR[t]
+        if t[0] in "₀₁₂₃₄₅₆₇₈₉":
+            return "$_{" + t.translate(_SUBSCRIPTS) + "}$"
+        return "$^{" + t.translate(_SUPERSCRIPTS) + "}$"
+
+    return _UNICODE_RE.sub(one, text)
+
+
 def latex_escape(text: str, math: bool = True) -> str:
     """Escape ``text`` for LaTeX text mode.
 
@@ -64,7 +84,7 @@ def latex_escape(text: str, math: bool = True) -> str:
     text = str(text)
 
     def esc(s: str) -> str:
-        return _LATEX_SPECIALS_RE.sub(lambda m: _LATEX_SPECIALS[m.group(0)], s)
+        return _unicode_for_latex(_LATEX_SPECIALS_RE.sub(lambda m: _LATEX_SPECIALS[m.group(0)], s))
 
     if not math:
         return esc(text)
