@@ -1,19 +1,24 @@
-"""Display helpers for the notebooks and their PDF handouts.
+"""Display helpers for the notebooks and the course book made from them.
 
-Every notebook starts with::
+Every notebook starts with (in a cell tagged ``remove-cell``: set-up is not printed)::
 
     from classroom.display import setup_notebook, show_table
     setup_notebook()
 
 ``setup_notebook`` makes matplotlib figures carry a PDF (vector) copy beside the PNG, so
-that the handout build (``tools/build_handouts.py``) puts vector graphics into the PDF
-while JupyterLab shows the PNG, and sets a few plotting defaults.
+that the book's PDF has vector graphics while JupyterLab shows the PNG, and sets the
+plotting defaults of the printed page.
 
 ``show_table`` displays a table as one output holding three representations: ``text/html``
-(JupyterLab), ``text/latex`` (the PDF handout: a real booktabs table, shrunk to the line
-width when it is wide, with its caption printed) and ``text/plain`` (terminals, tests).
-The stock nbconvert LaTeX template would print a bare DataFrame as plain text and a
-Styler as its repr; this is the way round both.
+(JupyterLab, the course site), ``text/latex`` (the PDF: a booktabs table with its caption,
+shrunk to the line width when it is wide) and ``text/plain`` (terminals, tests). What it
+prints is typeset: every column name and every cell that is a name of the code goes
+through the one map of :mod:`classroom.labels` (``omega`` as ω, ``by_bx`` as b_y/b_x,
+``median_iterations`` as "median approximations"); numbers are fixed-point at the decimals
+given per column, right-aligned (so the decimal points align), whole numbers as integers,
+never in e-notation, with a real minus sign; angles written d°m′s″ are zero-padded; units
+go into the headers (``units=``). ``show_text`` does the same for a paragraph with
+formulas, ``show_form`` for a computing form of :mod:`jerie.hand.forms`.
 
 Only the standard library, numpy, pandas, matplotlib and IPython are used here.
 """
