@@ -240,7 +240,8 @@ def _cell(v: Any, n: int | None, target: str, na_rep: str) -> str:
     if text in labels.LABELS:
         return render(labels.label(text))
     if (_NUMBER_TEXT.match(text) or _DMS_TEXT.match(text)) and text.startswith("-"):
-        return {"html": "\u2212", "latex": "$-$", "plain": "-"}[target] + text[1:]
+        return {"html": "\u2212", "latex": "$-$", "plain": "-"}[target] + \
+            _cell(text[1:], n, target, na_rep)
     if _IDENTIFIER_WORD.search(text) and "_" not in _IDENTIFIER_WORD.sub("", text) \
             and "$" not in text:
         return render(_IDENTIFIER_WORD.sub(_word_label, text))
@@ -278,7 +279,8 @@ def _rendered(df: pd.DataFrame, decimals, index: bool, na_rep: str, target: str,
         n = cols.get(c)
         body[j] = [_cell(v, n, target, na_rep) for v in df[c]]
     out = pd.DataFrame(body)
-    out.columns = pd.Index([_header(c, target) + (f" ({unit_of[c]})" if c in unit_of else "")
+    out.columns = pd.Index([_header(c, target) + (f" ({_cell(unit_of[c], 0, target, '')})"
+                                                  if c in unit_of else "")
                             for c in df.columns])
     if index:
         out.index = pd.Index([_cell(v, None, target, na_rep) for v in df.index],

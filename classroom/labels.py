@@ -222,9 +222,9 @@ def plain(markup) -> str:
 _MATH_TOKEN = re.compile(
     r"[xy]\(\d\)'?|[xy]\*|b[xyz]'?(?![a-z])|(?:[A-Za-z]|omega|phi|kappa)_\w+'?|"
     r"(?:omega|phi|kappa|Omega|Phi|lambda|sec|tan|sin|cos|det)\*?(?![a-z])|"
-    r"P\u0304|[·φωκΦΩΣ]|[hXYZ]0(?!\w)|R[xyz]\((?:omega|phi|kappa)\)|R[123](?!\w)|\^T|"
+    r"P\u0304|[·φωκΦΩΣ²³]|[hXYZ]0(?!\w)|R[xyz]\((?:omega|phi|kappa)\)|R[123](?!\w)|\^T|"
     r"(?<![A-Za-z])[XYZxyfkKpPbduvqMR]'?(?![A-Za-z(])|\d+|\^-?\d+|[-+/=^()|]")
-_GREEK_TEX = {"·": r"\cdot ", "φ": r"\varphi ", "ω": r"\omega ", "κ": r"\kappa ",
+_GREEK_TEX = {"·": r"\cdot ", "²": "^2", "³": "^3", "φ": r"\varphi ", "ω": r"\omega ", "κ": r"\kappa ",
               "Φ": r"\Phi ", "Ω": r"\Omega ", "Σ": r"\Sigma ", "P\u0304": r"\overline{P}",
               "omega": r"\omega", "phi": r"\varphi", "kappa": r"\kappa", "Omega": r"\Omega",
               "Phi": r"\Phi", "lambda": r"\lambda", "sec": r"\sec", "tan": r"\tan",

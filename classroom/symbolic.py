@@ -563,6 +563,18 @@ def second_order_tex():
     return r"\begin{aligned}" + r" \\ ".join(rows) + r" \\ &+ O(3)\end{aligned}"
 
 
+def second_order_blocks(per_block=5):
+    """:func:`second_order_tex` as several displays of at most ``per_block`` lines, so
+    that a page may break between them (one tall display cannot break, and would leave a
+    page two-thirds empty before it)."""
+    parts = second_order_parts()
+    rows = [(r"p - (14) = &\phantom{+}" if i == 0 else "&+") + r"\left(" + tex(c) + r"\right)"
+            + monomial_tex(m) for i, (m, c) in enumerate(parts)]
+    rows.append("&+ O(3)")
+    return [r"\begin{aligned}" + r" \\ ".join(rows[k:k + per_block]) + r"\end{aligned}"
+            for k in range(0, len(rows), per_block)]
+
+
 def overlap_grid(base=92.0, photo_format=230.0, n=47):
     """Points (x*, y*) of the new picture that the preceding one also shows, and their x.
 

@@ -146,3 +146,11 @@ def test_part_names_typeset_in_math():
         head = w.comparison_tex({"equation": c.equation, "part": c.part, "verdict": c.verdict,
                                  "printed": "", "derived": ""}, lines=())
         assert not re.search(r"\\text\{[^}]*_", head), head
+
+
+def test_second_order_terms_in_displays_that_may_break():
+    blocks = w.second_order_blocks(per_block=5)
+    whole = w.second_order_tex()
+    assert len(blocks) > 1 and all(b.count(r" \\ ") <= 4 for b in blocks)
+    inner = [b[len(r"\begin{aligned}"):-len(r"\end{aligned}")] for b in blocks]
+    assert r" \\ ".join(inner) == whole[len(r"\begin{aligned}"):-len(r"\end{aligned}")]
