@@ -105,8 +105,8 @@ def round_trip(pair) -> pd.DataFrame:
 
 def round_trip_differences(pair) -> pd.DataFrame:
     """Each stage of the reduction (8)-(13) against the same stage of the forward chain
-    (2)-(7) of the true object points: the largest |difference| over the points (mm),
-    written in powers of ten (a string: it is of the order of 1e-14)."""
+    (2)-(7) of the true object points: the largest |difference| over the points (mm; of
+    the order of 1e-14)."""
     e = pair.elements
     r = reduce(pair.x_star, pair.y_star, pair.x, e.omega, e.phi, e.kappa, e.by_bx, e.bz_bx,
                pair.f)
@@ -121,7 +121,7 @@ def round_trip_differences(pair) -> pd.DataFrame:
         diff = max(np.abs(np.asarray(reduced[0]) - forward[0]).max(),
                    np.abs(np.asarray(reduced[1]) - forward[1]).max())
         rows.append({"stage": stage, "reduction against forward chain": eq,
-                     "largest |difference| (mm)": f"{float(diff):.1e}"})
+                     "largest |difference| (mm)": float(diff)})
     return pd.DataFrame(rows)
 
 
@@ -245,9 +245,10 @@ def _subs_by_name(expr, values):
 
 
 def misprints_on_a_photograph(values=None) -> pd.DataFrame:
-    """Each misprint of the errata table evaluated on the numbers of a real photograph.
+    """Each formula that is wrong in the text (verdict misprint or undecided), evaluated on
+    the numbers of a real photograph.
 
-    For every formula with the verdict ``misprint``: the printed formula and the derived
+    For every such formula: the printed formula and the derived
     one at :data:`PHOTOGRAPH` (a point at X, Y, Z seen by a camera displaced by bx, by, bz;
     a model point turned by Phi, Omega; the bases b_i of a mountainous model), and, where
     one exists, an independent exact value from the numeric code (the projection of
@@ -323,6 +324,11 @@ def misprints_on_a_photograph(values=None) -> pd.DataFrame:
     exact_bz = float((R @ np.array([v["bx'"], v["by'"], v["bz'"]]))[2])
     rows.append(("(21)", "bz", "bz of the base turned by Φ, Ω (m)", printed, derived,
                  exact_bz))
+    from .labels import formula_markup
+    from .symbolic import part_tex
+
+    rows = [(eq, "$" + part_tex(part) + "$", formula_markup(quantity), *rest)
+            for eq, part, quantity, *rest in rows]
     return pd.DataFrame(rows, columns=["eq.", "formula", "quantity", "printed", "derived",
                                        "exact"])
 
@@ -421,12 +427,12 @@ def first_model_summary(strip) -> pd.DataFrame:
     """
     first, m = strip.first, strip.models[0]
     lev = first.levelling
-    rows = [("approximate bx (m)", float(first.bx0)),
+    rows = [("approximate $b_x$ (m)", float(first.bx0)),
             ("scale from spatial distances", float(first.scale)),
-            ("bx (m)", float(m.bx)), ("by (m)", float(m.by)), ("bz (m)", float(m.bz))]
+            ("$b_x$ (m)", float(m.bx)), ("$b_y$ (m)", float(m.by)), ("$b_z$ (m)", float(m.bz))]
     if lev is not None:
         rows += [("Φ (rad)", float(lev.Phi)), ("Ω (rad)", float(lev.Omega)),
-                 ("h0 (m)", float(lev.h0)), ("height adjustments", float(lev.iterations))]
+                 ("$h_0$ (m)", float(lev.h0)), ("height adjustments", int(lev.iterations))]
     return pd.DataFrame(rows, columns=["quantity", "value"])
 
 
@@ -463,11 +469,11 @@ def scale_transfer_table(strip, observations, k) -> pd.DataFrame:
     for t in model.transfer:
         Z_known = float(previous.Z[position[model.points[t]]]) - float(strip.centres[k][2])
         b = float(x3[t] - x1[t])
-        out.append({"point": names[t], "Z known (m)": Z_known, "x - x(1) (mm)": b,
-                    "bx by (19) (m)": Z_known * b / strip.f})
+        out.append({"point": names[t], "$Z$ known (m)": Z_known, "$x - x^{(1)}$ (mm)": b,
+                    "$b_x$ by (19) (m)": Z_known * b / strip.f})
     table = pd.DataFrame(out)
-    table.loc[len(table)] = {"point": "least squares", "Z known (m)": np.nan,
-                             "x - x(1) (mm)": np.nan, "bx by (19) (m)": float(model.bx)}
+    table.loc[len(table)] = {"point": "least squares", "$Z$ known (m)": np.nan,
+                             "$x - x^{(1)}$ (mm)": np.nan, "$b_x$ by (19) (m)": float(model.bx)}
     return table
 
 
@@ -511,16 +517,19 @@ def desk_beside_float64(desk_run, float_run, form, columns) -> pd.DataFrame:
     ``desk_run``, ``float_run``: :class:`jerie.hand.forms.Computation` of the same data;
     ``form`` the form's name; ``columns`` the body columns to set side by side. A row per
     point: each column as the desk computer wrote it, as float64 has it, and float64 less
-    desk.
+    desk (the headers typeset: ``$x^{(1)}$ desk``).
     """
+    from .labels import formula_markup
+
     d, f = desk_run.form(form).body, float_run.form(form).body
     out = pd.DataFrame({"point": list(d.index)})
     for c in columns:
         desk_values = np.array([float(v) for v in d[c]])
         float_values = np.array([float(v) for v in f[c]])
-        out[f"{c} desk"] = desk_values
-        out[f"{c} float64"] = float_values
-        out[f"{c} difference"] = float_values - desk_values
+        name = formula_markup(c)
+        out[f"{name} desk"] = desk_values
+        out[f"{name} float64"] = float_values
+        out[f"{name} difference"] = float_values - desk_values
     return out
 
 
@@ -558,25 +567,28 @@ def workbook_cells(workbook, sheet, coordinates) -> pd.DataFrame:
 
 def form_parts(form, desk=None, max_columns=8):
     """A computing form as tables that fit a printed page: its constants (if any), then
-    its rows in groups of at most ``max_columns`` columns (the point names repeated).
+    its rows in groups of at most ``max_columns`` columns (the point names repeated),
+    column names and captions typeset (:func:`classroom.display.form_frame`).
 
     Returns a list of (caption, DataFrame of the values as written: strings), for
     :func:`classroom.display.show_table`; the first caption is the form's title.
     """
-    from jerie.hand.forms import display_frame
+    from .display import form_frame
+    from .labels import form_title, formula_markup
 
     out = []
+    title = formula_markup(form.title)
     if form.head is not None:
-        out.append((form.title, display_frame(form, form.head, desk)))
+        out.append((title, form_frame(form, form.head, desk)))
     if form.body is not None:
-        shown = display_frame(form, form.body, desk)
+        shown = form_frame(form, form.body, desk)
         columns = list(shown.columns)
         chunks = [columns[i:i + max_columns] for i in range(0, len(columns), max_columns)]
         for n, chunk in enumerate(chunks, start=1):
-            caption = form.title if not out and n == 1 else None
+            caption = title if not out and n == 1 else None
             if len(chunks) > 1:
                 caption = (caption + f" (columns, part {n} of {len(chunks)})" if caption
-                           else f"{form.name}, part {n} of {len(chunks)}")
+                           else f"{form_title(form.name)}, part {n} of {len(chunks)}")
             out.append((caption, shown[chunk].reset_index()))
     return out
 

@@ -26,11 +26,23 @@ from derivations import errata
 from derivations.printed import PRINTED
 from derivations.symbols import UNKNOWNS, f, tex, x, x_star, y_star
 
+from .labels import formula_markup
+
 # ---------------------------------------------------------------------------------------
 # LaTeX
 # ---------------------------------------------------------------------------------------
 
 _TAG_RE = re.compile(r"\\tag\{[^}]*\}")
+_BASE_RE = re.compile(r"(?<![\\A-Za-z])b([xyz])(?![A-Za-z])")
+_PHI_RE = re.compile(r"\\phi(?![A-Za-z])")
+
+
+def paper_glyphs(formula):
+    """A formula of the transcription in the notation of the rest of the book: the base
+    components ``bx``, ``by``, ``bz`` (which read as products) as ``b_x``, ``b_y``, ``b_z``,
+    and ``\\phi`` as ``\\varphi`` (the glyph of the prose and of :func:`derivations.symbols.tex`).
+    """
+    return _PHI_RE.sub(r"\\varphi", _BASE_RE.sub(r"b_{\1}", formula))
 
 
 def source_tex(source):
@@ -58,7 +70,7 @@ def source_tex(source):
             else:
                 out.append(r"\qquad")
         else:
-            out.append(piece.strip())
+            out.append(paper_glyphs(piece.strip()))
     return " ".join(out)
 
 
@@ -129,11 +141,60 @@ def compact(expr):
     subs = {}
     for fn in expr.atoms(sp.sin, sp.cos, sp.tan, sp.sec):
         a = fn.args[0]
-        name = sp.latex(a)
+        name = tex(a)
         s, c = sp.Symbol("s_{" + name + "}"), sp.Symbol("c_{" + name + "}")
         subs[fn] = {sp.sin: s, sp.cos: c, sp.tan: sp.Symbol("t_{" + name + "}"),
                     sp.sec: 1 / c}[fn.func]
     return expr.xreplace(subs)
+
+
+def printed_shape(expr, angle):
+    """A quotient of sines and cosines of ``angle``, as the paper prints it: numerator and
+    denominator divided by the cosine term of the denominator (``f cos(phi)``), sines over
+    cosines written tan, a lone 1/cos written sec. Returns the two parts as an unevaluated
+    quotient (it prints as the paper's fraction; ``sp.simplify(result - expr) == 0``).
+    An expression without such a denominator is returned as it is.
+    """
+    num, den = sp.fraction(sp.together(expr))
+    c = sp.expand(den).coeff(sp.cos(angle))
+    if c == 0:
+        return expr
+    scale = c * sp.cos(angle)
+
+    def over(e):
+        e = sp.expand(sp.expand(e / scale).subs(sp.sin(angle), sp.tan(angle) * sp.cos(angle)))
+        return e.subs(sp.cos(angle), 1 / sp.sec(angle))
+
+    top, bottom = over(num), over(den)
+    if bottom == 1:
+        return top
+    return sp.Mul(top, sp.Pow(bottom, -1, evaluate=False), evaluate=False)
+
+
+def reductions_in_printed_shape():
+    """(9) and (10) as derived (:mod:`derivations.reduction`) and rewritten by
+    :func:`printed_shape` into the shape the paper prints: an aligned block, a line each,
+    ``lhs = derived = rewritten``; and the list of (rewritten, derived) expressions."""
+    from derivations.reduction import omega_inverse, phi_inverse
+    from derivations.symbols import omega, phi, x4, x5, y4, y5, x3, y3
+
+    cases = [("9", x4, phi_inverse(x5, y5)[0], phi), ("9", y4, phi_inverse(x5, y5)[1], phi),
+             ("10", x3, omega_inverse(x4, y4)[0], omega),
+             ("10", y3, omega_inverse(x4, y4)[1], omega)]
+    lines, labels, pairs = [], [], []
+    for eq, lhs, derived, angle in cases:
+        shaped = printed_shape(derived, angle)
+        pairs.append((shaped, derived))
+        lines.append(tex(lhs) + " = " + tex(derived) + r" = " + tex(shaped))
+        labels.append(f"({eq})")
+    return aligned(lines, labels), pairs
+
+
+def matrix_tex(M, decimals=6):
+    """A numeric matrix (numpy) as a LaTeX ``pmatrix`` with fixed decimals (no "-0.000")."""
+    rows = [" & ".join(f"{v:.{decimals}f}" if abs(v) >= 0.5 * 10 ** -decimals
+                       else f"{0:.{decimals}f}" for v in row) for row in np.asarray(M, float)]
+    return r"\begin{pmatrix}" + r" \\ ".join(rows) + r"\end{pmatrix}"
 
 
 def rotation_matrix_tex():
@@ -141,7 +202,7 @@ def rotation_matrix_tex():
     from derivations.projection import rotation_matrix
 
     M = compact(rotation_matrix())
-    return (r"M = R_z(\kappa)^T R_y(\phi) R_x(\omega) = " + sp.latex(M)
+    return (r"M = R_z(\kappa)^T R_y(\varphi) R_x(\omega) = " + tex(M)
             + r",\qquad s_\alpha = \sin\alpha,\ c_\alpha = \cos\alpha")
 
 
@@ -158,14 +219,50 @@ _SUBSCRIPTED = re.compile(r"([A-Za-z]+)_(\w+)")
 _GREEK_NAMES = {"omega", "phi", "kappa", "Omega", "Phi"}
 
 
+_PART_TOKEN = re.compile(r"([xy])\((\d)\)|([xy])\*|\bb([xyz])\b|\b(omega|phi|kappa|Omega|Phi)\b")
+
+
+def _part_symbol(m):
+    stage, n, star, base, greek = m.groups()
+    if stage:
+        return f"{stage}^{{({n})}}"
+    if star:
+        return f"{star}^{{*}}"
+    if base:
+        return f"b_{{{base}}}"
+    return r"\varphi" if greek == "phi" else "\\" + greek
+
+
 def part_tex(part):
     """The name of a formula's part as LaTeX math: ``v_4`` as v with subscript 4,
-    ``omega_1`` as omega_1 (Greek), anything else as ``\\text{...}``."""
-    m = _SUBSCRIPTED.fullmatch(str(part))
+    ``omega_1`` as omega_1 (Greek), ``x(5)`` as x^(5), ``y*``, ``bx``, ``by/bx`` as the
+    symbols; words between them as ``\\text{...}``."""
+    part = str(part)
+    m = _SUBSCRIPTED.fullmatch(part)
     if m:
         name, sub = m.groups()
-        return ("\\" + name if name in _GREEK_NAMES else name) + "_{" + sub + "}"
-    return r"\text{" + _text(part) + "}"
+        if name == "phi":
+            name = "varphi"
+        return ("\\" + name if name in _GREEK_NAMES | {"varphi"} else name) + "_{" + sub + "}"
+    out, pos = [], 0
+    for m in _PART_TOKEN.finditer(part):
+        gap = part[pos:m.start()]
+        if gap in ("/", " = "):
+            out.append(gap)
+        elif re.fullmatch(r"\s*[A-Za-z]\s*", gap):
+            out.append(gap.strip())
+        elif gap:
+            out.append(r"\text{" + _text(gap) + "}")
+        out.append(_part_symbol(m))
+        pos = m.end()
+    rest = part[pos:]
+    if re.fullmatch(r"\s*[A-Za-z]", rest):            # "x", "... = y": a symbol
+        out.append(rest.strip())
+    elif re.fullmatch(r"i = [\d, ]+| = [A-Za-z]", rest):   # "i = 1, 2", "... = y"
+        out.append(rest)
+    elif rest:
+        out.append(r"\text{" + _text(rest) + "}")
+    return "".join(out)
 
 
 def comparison_tex(record, lines=None):
@@ -220,7 +317,8 @@ def errata_overview():
 
     group = {eq: name for name, eqs in GROUPS for eq in eqs}
     return pd.DataFrame(
-        [{"eq.": c.equation, "formula": c.part, "what is checked": c.checked,
+        [{"eq.": c.equation, "formula": "$" + part_tex(c.part) + "$",
+          "what is checked": formula_markup(c.checked),
           "verdict": c.verdict, "part of the paper": group[c.equation]}
          for c in errata.CHECKS])
 
@@ -264,7 +362,7 @@ def verdict_table(keys):
     rows = []
     for key in keys:
         r = errata.record(*key)
-        rows.append({"eq.": r["equation"], "formula": r["part"], "verdict": r["verdict"],
+        rows.append({"eq.": r["equation"], "formula": "$" + part_tex(r["part"]) + "$", "verdict": r["verdict"],
                      "read = derived": "yes" if r["equal"] else "no",
                      "verdict confirmed": "yes" if r["holds"] else "NO"})
     return pd.DataFrame(rows)
@@ -303,12 +401,28 @@ def counterexample_table(records, points=False):
         cx = r.get("counterexample")
         if r["verdict"] not in ("misprint", "undecided") or not cx:
             continue
-        row = {"eq.": r["equation"], "formula": r["part"], "printed": cx["printed"],
+        row = {"eq.": r["equation"], "formula": "$" + part_tex(r["part"]) + "$", "printed": cx["printed"],
                "derived": cx["derived"]}
         if points:
             row["at"] = ", ".join(f"{k} = {v}" for k, v in sorted(cx["at"].items()))
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def counterexample_markdown(records):
+    """The sample points of the counterexamples, a line per misprint, typeset:
+    ``(4) $y^{(3)}$: $Y = 147/89$, ...`` (for :func:`classroom.display.show_text`)."""
+    from .labels import formula_markup
+
+    out = []
+    for r in records:
+        cx = r.get("counterexample")
+        if r["verdict"] != "misprint" or not cx:
+            continue
+        at = ", ".join(f"${k} = {v}$" if k.startswith("\\") else formula_markup(f"{k} = {v}")
+                       for k, v in sorted(cx["at"].items()))   # "\Delta Z" is LaTeX already
+        out.append(f"({r['equation']}) ${part_tex(r['part'])}$: " + (at or "no free symbols"))
+    return out
 
 
 def counterexample_points(records, width=70):
@@ -340,15 +454,36 @@ def reason(record, width=70):
     return "\n".join(out)
 
 
+def reason_markdown(record_or_text):
+    """The verdict's reason with its formulas typeset, followed by its evidence (misprint),
+    what would decide it (undecided) or its test (deviation): Markdown with ``$...$`` math
+    (``Y - bz`` as $Y - b_z$, ``x(4) + f tan phi`` as $x^{(4)} + f \\tan\\varphi$). The
+    transcription's own garbled text, quoted in the reason, is typeset the same way inside
+    its quotation marks (‘κ ω’ is what the scan shows)."""
+    from .labels import formula_markup
+
+    if not isinstance(record_or_text, dict):
+        return formula_markup(record_or_text)
+    out = [formula_markup(record_or_text["reason"])]
+    for key, head in (("evidence", "Evidence"), ("decide", "What would decide it"),
+                      ("test", "Test")):
+        value = record_or_text.get(key)
+        if value:
+            shown = f"`{value}`" if key == "test" else formula_markup(value)
+            out.append(f"*{head}:* {shown}")
+    return "\n\n".join(out)
+
+
 # ---------------------------------------------------------------------------------------
 # Section 2 and Appendix 1 (notebook 03)
 # ---------------------------------------------------------------------------------------
 
 #: What each line of Appendix 1 does to the one before (as the errata table says).
 APPENDIX_OPERATIONS = {
-    "1": "(3), (4): x(3) from x(1)", "2": "line 1 inverted", "3": "(11) put in",
-    "4": "multiplied out", "5 (12)": "x(1) grouped: (12)", "6": "(4), the y line",
-    "7": "line 6 times (1 - bz/Z)", "8": "(2): -f Y/Z = y(1)", "9": "line 8 solved for y(1)",
+    "1": "(3), (4): $x^{(3)}$ from $x^{(1)}$", "2": "line 1 inverted", "3": "(11) put in",
+    "4": "multiplied out", "5 (12)": "$x^{(1)}$ grouped: (12)", "6": "(4), the y line",
+    "7": "line 6 times $(1 - b_z/Z)$", "8": "(2): $-f\\,Y/Z = y^{(1)}$",
+    "9": "line 8 solved for $y^{(1)}$",
     "10 (13)": "(11) put in: (13)",
 }
 
@@ -445,6 +580,18 @@ def second_order_tex():
     rows = [lead + r"\left(" + tex(c) + r"\right)" + monomial_tex(m)
             for lead, (m, c) in zip(lines, second_order_parts())]
     return r"\begin{aligned}" + r" \\ ".join(rows) + r" \\ &+ O(3)\end{aligned}"
+
+
+def second_order_blocks(per_block=5):
+    """:func:`second_order_tex` as several displays of at most ``per_block`` lines, so
+    that a page may break between them (one tall display cannot break, and would leave a
+    page two-thirds empty before it)."""
+    parts = second_order_parts()
+    rows = [(r"p - (14) = &\phantom{+}" if i == 0 else "&+") + r"\left(" + tex(c) + r"\right)"
+            + monomial_tex(m) for i, (m, c) in enumerate(parts)]
+    rows.append("&+ O(3)")
+    return [r"\begin{aligned}" + r" \\ ".join(rows[k:k + per_block]) + r"\end{aligned}"
+            for k in range(0, len(rows), per_block)]
 
 
 def overlap_grid(base=92.0, photo_format=230.0, n=47):

@@ -30,9 +30,10 @@ P -> R P, if its matrix becomes M R^T; hence the model rotation is
 and to first order  X' = X - Phi Z,  Y' = Y + Omega Z,  Z' = Z + Phi X - Omega Y.
 
 So the depth changes by X Phi - Y Omega: the correction equation as printed in section 12,
-v_i = h0 + X_i Phi + Y_i Omega - dZ, has the wrong sign on the Omega term relative to (21)
-and (20) (Y = -y/f Z). Whatever sign one gives dZ and h0, the relative sign of the Phi and
-Omega terms is fixed by (20) and (21); the consistent equation is implemented here.
+v_i = h0 + X_i Phi + Y_i Omega - dZ, gives the Phi and Omega terms the same sign, where (20)
+and (21) (Y = -y/f Z) fix opposite signs. Which term is wrong depends on the reading: with
+dZ a depth, as here, it is the Omega term; with dZ a height, the Phi term (the errata record
+it as undecided). What is fixed, the relative sign, is implemented here.
 
 The printed base lines of (21) (garbled in the transcription) read
 bx = bx' cos Phi - bz' sin Phi, by = by' cos Omega + bz' sin Omega,

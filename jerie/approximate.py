@@ -118,7 +118,8 @@ def weighted_quotients(p, b_i, d, f):
 def omega_coefficients(a):
     """(18c) u = 2 f/b1 - K f/b3 - K f/b5,  v = 2 f/b2 - K f/b4 - K f/b6.
 
-    The printed u has b2, b6 for b3, b5: a misprint (see the errata).
+    The printed u has b2, b6 for b3, b5: wrong in the text as we have it, in print or in the
+    transcription (the errata record it as undecided).
     """
     u = written(2 * a[0] - a[2] - a[4], "quotient", "u")
     v = written(2 * a[1] - a[3] - a[5], "quotient", "v")

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from classroom import numeric as w
+from classroom.symbolic import part_tex
 from jerie.approximate import bases_and_d, mountain_terrain
 from jerie.parallax import ELEMENTS, Elements, six_point_coefficients
 from jerie.projection import project, standard_position
@@ -101,7 +102,11 @@ def test_weighting_changes_nothing_measurable(mountain_pair):
 
 
 def test_misprints_fail_on_a_photograph():
-    t = w.misprints_on_a_photograph().set_index(["eq.", "formula"])
+    t = w.misprints_on_a_photograph()
+    # the formulas are named as typeset ($y^{(3)}$), the part names of the errata mapped
+    t["formula"] = t["formula"].map({"$" + part_tex(p) + "$": p for p in
+                                     ("y(3)", "y(3) via y(2)", "v_4", "u", "v_i", "bz")})
+    t = t.set_index(["eq.", "formula"])
     for key in [("(4)", "y(3)"), ("(4)", "y(3) via y(2)")]:
         row = t.loc[key]
         assert row["derived"] == pytest.approx(row["exact"], abs=1e-9)
@@ -165,10 +170,10 @@ def test_strip_helpers_on_a_noise_free_strip(strip_and_truth):
     assert largest[["dX (m)", "dY (m)", "dZ (m)"]].to_numpy().max() < 1e-6 * truth.flying_height
     summary = dict(zip(*w.first_model_summary(strip).T.to_numpy()))
     assert summary["scale from spatial distances"] == pytest.approx(1.0, abs=1e-9)
-    assert summary["bx (m)"] == pytest.approx(float(strip.models[0].bx))
+    assert summary["$b_x$ (m)"] == pytest.approx(float(strip.models[0].bx))
     assert np.abs(w.control_residuals(strip)["v (m)"]).max() < 1e-6
     transfer = w.scale_transfer_table(strip, truth.observations, k=1)
     assert transfer.iloc[-1]["point"] == "least squares"
-    per_point = transfer["bx by (19) (m)"].to_numpy()
+    per_point = transfer["$b_x$ by (19) (m)"].to_numpy()
     assert np.allclose(per_point, float(strip.models[1].bx), rtol=1e-9)
     assert len(transfer) == len(strip.models[1].transfer) + 1

@@ -18,8 +18,11 @@ def test_source_tex_is_one_formula_for_every_printed_entry():
         assert t.count("{") == t.count("}"), (eq, part, t)
     assert w.source_tex(r"b = x - x^{(1)}$$ applies instead of $$b = x - x^*") == \
         r"b = x - x^{(1)} \quad\text{applies instead of}\quad b = x - x^*"
+    # the base components subscripted (never "bx", a product), \varphi the one phi
     assert w.source_tex(r"Z = bx \cdot \frac{f}{x - x^{(1)}} \tag{11}") == \
-        r"Z = bx \cdot \frac{f}{x - x^{(1)}}"
+        r"Z = b_{x} \cdot \frac{f}{x - x^{(1)}}"
+    assert w.source_tex(r"\frac{by}{bx} \tan \phi") == r"\frac{b_{y}}{b_{x}} \tan \varphi"
+    assert w.source_tex(r"a \cdot b$$ applies by $$c") == r"a \cdot b \quad\text{applies by}\quad c"
     assert w.source_tex("Following development in series").startswith(r"\text{")
 
 
@@ -99,7 +102,7 @@ def test_second_order_parts_are_the_second_order_terms():
     quad, _ = second_order_terms()
     total = sum(c * m for m, c in w.second_order_parts())
     assert sp.expand(total - quad) == 0
-    assert r"\left(\frac{bz}{bx}\right)^{2}" in w.second_order_tex()
+    assert r"\left(\frac{b_z}{b_x}\right)^{2}" in w.second_order_tex()
 
 
 def test_neglected_part_is_second_order_and_the_remainder_third():
@@ -132,8 +135,10 @@ def test_exact_parallax_of_jerie_is_that_of_the_derivation():
 def test_part_names_typeset_in_math():
     assert w.part_tex("v_4") == "v_{4}"
     assert w.part_tex("omega_2") == r"\omega_{2}"
-    assert w.part_tex("y(3) via y(2)") == r"\text{y(3) via y(2)}"
-    assert w.part_tex("Wolf & Dewitt") == r"\text{Wolf \& Dewitt}"
+    assert w.part_tex("y(3) via y(2)") == r"y^{(3)}\text{ via }y^{(2)}"
+    assert w.part_tex("by/bx") == r"b_{y}/b_{x}"
+    assert w.part_tex("phi_1") == r"\varphi_{1}"
+    assert w.part_tex("Wolf & DeWitt") == r"\text{Wolf \& DeWitt}"
     # no underscore is left inside \text{} of any comparison (MathJax shows it raw)
     import re
 
@@ -141,3 +146,11 @@ def test_part_names_typeset_in_math():
         head = w.comparison_tex({"equation": c.equation, "part": c.part, "verdict": c.verdict,
                                  "printed": "", "derived": ""}, lines=())
         assert not re.search(r"\\text\{[^}]*_", head), head
+
+
+def test_second_order_terms_in_displays_that_may_break():
+    blocks = w.second_order_blocks(per_block=5)
+    whole = w.second_order_tex()
+    assert len(blocks) > 1 and all(b.count(r" \\ ") <= 4 for b in blocks)
+    inner = [b[len(r"\begin{aligned}"):-len(r"\end{aligned}")] for b in blocks]
+    assert r" \\ ".join(inner) == whole[len(r"\begin{aligned}"):-len(r"\end{aligned}")]
