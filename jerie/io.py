@@ -23,9 +23,11 @@ from __future__ import annotations
 import csv
 import difflib
 import math
+import os
+import re
+import sys
 import warnings
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -67,11 +69,72 @@ class Table:
         return self.path if row is None else f"{self.path}:{self.lines[row]}"
 
 
+HEAD_BYTES = 1 << 20
+"""The first part of a file (1 MiB) in which a text file must show a line end and no NUL
+byte: a binary file, ``/dev/zero`` or an endless line is refused after reading only this."""
+
+MAX_BYTES = 100 << 20
+"""The largest file read (100 MiB, some two million lines of a pair file, far beyond any
+block of photographs): the memory a reading takes is bounded."""
+
+STDIN = "-"
+"""The file name that means standard input (a file called ``-`` is ``./-``)."""
+
+STDIN_NAME = "<stdin>"
+"""The name of standard input in messages."""
+
+
+def _read_bytes(path):
+    """The bytes of a file (or of standard input for ``-``), and its name for messages.
+
+    Reads at most :data:`MAX_BYTES`; refuses after the first :data:`HEAD_BYTES` a file
+    with NUL bytes (not UTF-16) or without a line end.
+    """
+    name = str(path)
+    if name == "":
+        raise InputError("the file name is empty ('') (give a CSV file, or - for standard "
+                         "input)")
+    if name == STDIN:
+        name, stream, close = STDIN_NAME, sys.stdin.buffer, False
+    else:
+        if os.path.isdir(path):
+            raise InputError(f"{name}: is a directory, not a CSV file")
+        try:
+            stream, close = open(path, "rb"), True
+        except OSError as error:
+            raise InputError(f"{name}: cannot read the file ({error.strerror or error})") \
+                from None
+    try:
+        head = stream.read(HEAD_BYTES)
+        utf16 = head[:2] in (b"\xff\xfe", b"\xfe\xff")
+        if not utf16 and b"\x00" in head:
+            raise InputError(f"{name}: the file is not a CSV text file (it holds NUL bytes)")
+        if len(head) == HEAD_BYTES and b"\n" not in head and b"\r" not in head:
+            raise InputError(f"{name}: the file is not a CSV text file (no line end in its "
+                             f"first {HEAD_BYTES >> 20} MB)")
+        rest = stream.read(MAX_BYTES + 1 - len(head))
+    except OSError as error:
+        raise InputError(f"{name}: cannot read the file ({error.strerror or error})") from None
+    finally:
+        if close:
+            stream.close()
+    if len(head) + len(rest) > MAX_BYTES:
+        raise InputError(f"{name}: the file is larger than {MAX_BYTES >> 20} MB; jerie reads "
+                         f"measurement files up to that size")
+    return name, head + rest
+
+
+_SEPARATOR_LINE = re.compile(r'^\s*"?sep=(.?)"?\s*$', re.IGNORECASE)
+
+
 def _text_lines(name, raw):
-    """The lines of a file's bytes, as (line number, text), blank and comment lines out.
+    """The lines of a file's bytes, as (line numbers, texts), blank, comment and empty
+    lines out.
 
     UTF-8 (with or without a byte-order mark), or UTF-16 with its byte-order mark (what
-    some spreadsheets save as "Unicode text").
+    some spreadsheets save as "Unicode text"). Empty lines are those of nothing but commas
+    and spaces (a spreadsheet's empty rows); a first line ``sep=,`` (Excel's separator
+    line) is skipped.
     """
     encoding = "utf-16" if raw[:2] in (b"\xff\xfe", b"\xfe\xff") else "utf-8-sig"
     if encoding == "utf-8-sig" and b"\x00" in raw:
@@ -86,8 +149,22 @@ def _text_lines(name, raw):
     if "\x00" in text:
         raise InputError(f"{name}: the file is not a CSV text file (it holds NUL characters)")
     text = text.replace("\r\n", "\n").replace("\r", "\n")
-    return [(i + 1, line) for i, line in enumerate(text.split("\n"))
-            if line.strip() and not line.lstrip().startswith("#")]
+    numbers, lines = [], []
+    for i, line in enumerate(text.split("\n")):
+        if line.strip(" \t,") and not line.lstrip().startswith("#"):
+            numbers.append(i + 1)
+            lines.append(line)
+    if lines:
+        separator = _SEPARATOR_LINE.match(lines[0])
+        if separator and separator.group(1) == ",":
+            del numbers[0], lines[0]
+        elif separator:
+            kind = {";": "semicolons", "\t": "tabs"}.get(separator.group(1),
+                                                        repr(separator.group(1)))
+            raise InputError(f"{name}:{numbers[0]}: the columns are separated by {kind} "
+                             f"(the line {lines[0].strip()}); jerie reads comma-separated "
+                             f"files (decimal point, not comma)")
+    return numbers, lines
 
 
 def _fields(name, line_no, line):
@@ -99,13 +176,62 @@ def _fields(name, line_no, line):
     return [field.strip() for field in rows[0]] if rows else []
 
 
+def _split(name, numbers, lines):
+    """The fields of every line (stripped), and the first line that the CSV rules cannot
+    read as (row, InputError), or None.
+
+    Lines without a quote are split at the commas; those with one (rare) go through the
+    csv module, line by line, as :func:`_fields`.
+    """
+    rows, broken = [], None
+    for row, line in enumerate(lines):
+        if '"' in line:
+            try:
+                fields = _fields(name, numbers[row], line)
+            except InputError as error:
+                broken = (row, error)
+                break
+        else:
+            fields = line.split(",")
+        rows.append(fields)
+    return rows, broken
+
+
+def _parse_floats(texts):
+    """The floats of ``texts`` (Python's ``float``) and the row of the first one that is
+    not a finite number (or None); the values from that row on are NaN."""
+    n = len(texts)
+    try:
+        values = np.fromiter(map(float, texts), dtype=float, count=n)
+    except ValueError:
+        values = np.full(n, np.nan)
+        for row, text in enumerate(texts):
+            try:
+                values[row] = float(text)
+            except ValueError:
+                break
+    bad = np.flatnonzero(~np.isfinite(values))
+    return values, (int(bad[0]) if bad.size else None)
+
+
+def _first(*candidates):
+    """The first of several (row, rank, raise-function) faults, by row then rank; it raises."""
+    found = [c for c in candidates if c[0] is not None]
+    if found:
+        min(found, key=lambda c: (c[0], c[1]))[2]()
+
+
 def read_table(path, required, optional=(), numeric=()):
     """Read a CSV file with the ``required`` columns (and ``optional`` ones).
+
+    Column names are matched regardless of case. The checks are vectorized over the lines;
+    a fault is reported at the first line that has one (on a line: the CSV rules, then the
+    number of fields, then the numeric columns in the order of ``required``, ``optional``).
 
     Parameters
     ----------
     path : str or path-like
-        The file; its name as given appears in the messages.
+        The file (``-``: standard input); its name as given appears in the messages.
     required : sequence of str
         Columns that must be in the header (any order).
     optional : sequence of str
@@ -121,73 +247,100 @@ def read_table(path, required, optional=(), numeric=()):
     Raises
     ------
     InputError
-        The file cannot be read, is not UTF-8 text, is empty or has a header only; a
-        required column is missing or a column is named twice; a line has more fields than
-        the header; a numeric value is not a number, NaN or infinite.
+        The name is empty or a directory; the file cannot be read, is not UTF-8 text, holds
+        NUL bytes or no line end in its first megabyte, is larger than :data:`MAX_BYTES`,
+        is empty or has a header only; a required column is missing or a column is named
+        twice; a line has more fields than the header; a numeric value is not a number,
+        NaN or infinite.
 
     Warns
     -----
     JerieWarning
         Unknown columns: they are ignored.
     """
-    name = str(path)
-    try:
-        raw = Path(path).read_bytes()
-    except OSError as error:
-        raise InputError(f"{name}: cannot read the file ({error.strerror or error})") from None
-    numbered = _text_lines(name, raw)
-    if not numbered:
+    name, raw = _read_bytes(path)
+    numbers, lines = _text_lines(name, raw)
+    if not lines:
         raise InputError(f"{name}: the file is empty (expected a header line: "
                          f"{','.join(required)})")
-    header_line, header = numbered[0][0], _fields(name, *numbered[0])
+    header_line, header = numbers[0], _fields(name, numbers[0], lines[0])
     while header and header[-1] == "":                  # empty trailing fields
         header.pop()
-    _check_header(name, header_line, header, required, optional)
-    body = numbered[1:]
-    if not body:
+    known = _check_header(name, header_line, header, required, optional)
+    numbers, lines = numbers[1:], lines[1:]
+    if not lines:
         raise InputError(f"{name}: the file has a header but no data lines")
-    columns = [c for c in (*required, *optional) if c in header]
-    index = {c: header.index(c) for c in columns}
-    data = {c: [] for c in columns}
-    for line_no, line in body:
-        row = _fields(name, line_no, line)
-        if len(row) > len(header) and not any(row[len(header):]):
-            row = row[:len(header)]                     # empty trailing fields
-        if len(row) != len(header):
-            raise InputError(f"{name}:{line_no}: {len(row)} field(s), but the header (line "
-                             f"{header_line}) has {len(header)}: {','.join(header)}")
-        for c in columns:
-            value = row[index[c]]
-            data[c].append(_number(value, f"{name}:{line_no}", c) if c in numeric else value)
-    frame = pd.DataFrame(data, columns=columns, index=pd.RangeIndex(len(body)))
-    return Table(name, frame, np.array([n for n, _ in body]), header_line)
+    rows, broken = _split(name, numbers, lines)
+    width = len(header)
+    counts = np.fromiter(map(len, rows), dtype=int, count=len(rows))
+    for row in np.flatnonzero(counts > width):          # empty trailing fields
+        if not any(field.strip() for field in rows[row][width:]):
+            rows[row] = rows[row][:width]
+            counts[row] = width
+    wrong = np.flatnonzero(counts != width)
+    structure = None
+    if wrong.size:
+        row = int(wrong[0])
+
+        def structure():
+            raise InputError(f"{name}:{numbers[row]}: {counts[row]} field(s), but the header "
+                             f"(line {header_line}) has {width}: {','.join(header)}")
+        structure = (row, 1, structure)
+    if broken is not None:
+        def unreadable(error=broken[1]):
+            raise error
+        if structure is None or broken[0] < structure[0]:
+            structure = (broken[0], 0, unreadable)
+    good = len(rows) if structure is None else structure[0]
+    columns = [c for c in (*required, *optional) if c in known]
+    data, faults = {}, []
+    for rank, c in enumerate(columns, start=2):
+        j = known[c]
+        texts = [fields[j].strip() for fields in rows[:good]]
+        if c in numeric:
+            values, bad = _parse_floats(texts)
+            if bad is not None:
+                faults.append((bad, rank, lambda t=texts[bad], r=bad, c=c:
+                               _number(t, f"{name}:{numbers[r]}", c)))
+            data[c] = values
+        else:
+            data[c] = texts
+    _first(*faults, structure or (None,))
+    frame = pd.DataFrame(data, columns=columns, index=pd.RangeIndex(len(rows)))
+    return Table(name, frame, np.array(numbers), header_line)
 
 
 def _check_header(name, line, header, required, optional):
-    """Missing, doubled and unknown columns of a header (unknown ones: a warning)."""
-    missing = [c for c in required if c not in header]
+    """Missing, doubled and unknown columns of a header (unknown ones: a warning); names
+    are compared regardless of case. Returns the column of each known name present."""
+    lowered = [h.lower() for h in header]
+    canonical = {c.lower(): c for c in (*required, *optional)}
+    missing = [c for c in required if c.lower() not in lowered]
     if missing:
         if len(header) == 1 and (";" in header[0] or "\t" in header[0]):
             separator = "semicolons" if ";" in header[0] else "tabs"
             raise InputError(f"{name}:{line}: the columns are separated by {separator}; "
                              f"jerie reads comma-separated files (decimal point, not comma) "
                              f"with the header {','.join(required)}")
-        hint = _closest(missing[0], [h for h in header if h not in required])
+        hint = _closest(missing[0], [h for h in header if h.lower() not in canonical])
         s = "s" if len(missing) > 1 else ""
         raise InputError(f"{name}:{line}: missing column{s} "
                          + ", ".join(repr(c) for c in missing)
                          + (f" (is {hint!r} a misspelling?)" if hint else "")
                          + f"; the header must have {','.join(required)}")
-    named = [h for h in header if h]
-    duplicated = sorted({h for h in named if named.count(h) > 1})
+    named = [h for h in lowered if h]
+    duplicated = [h for h in dict.fromkeys(named) if named.count(h) > 1]
     if duplicated:
-        raise InputError(f"{name}:{line}: column {duplicated[0]!r} appears twice in the header")
+        first = min(duplicated, key=lambda h: canonical.get(h, header[lowered.index(h)]))
+        shown = canonical.get(first, header[lowered.index(first)])
+        raise InputError(f"{name}:{line}: column {shown!r} appears twice in the header")
     unknown = [h if h else f"(unnamed column {i + 1})" for i, h in enumerate(header)
-               if h not in required and h not in optional]
+               if h.lower() not in canonical]
     if unknown:
         warnings.warn(f"{name}:{line}: ignoring unknown column{'s' if len(unknown) > 1 else ''}"
                       f" {', '.join(unknown)} (the known ones are "
                       f"{','.join((*required, *optional))})", JerieWarning, stacklevel=3)
+    return {canonical[h]: i for i, h in enumerate(lowered) if h in canonical}
 
 
 def _number(text, where, column):
@@ -336,23 +489,11 @@ def read_pair(path, method=None) -> PairInput:
     """
     table = read_table(path, PAIR_COLUMNS, optional=("gruber",))
     frame = table.frame
-    points = frame["point"].tolist()
-    seen = {}
-    for row, point in enumerate(points):
-        if point == "":
-            raise InputError(f"{table.where(row)}: the point has no name")
-        if point in seen:
-            raise InputError(f"{table.where(row)}: point {point!r} appears twice "
-                             f"(first on line {table.lines[seen[point]]})")
-        seen[point] = row
-    coordinates = {c: [] for c in PAIR_COORDINATES}
-    for row, point in enumerate(points):
-        _one_picture_only(table, row, point)
-        for c in PAIR_COORDINATES:
-            coordinates[c].append(_number(frame[c].iat[row], table.where(row), c))
-    for c in PAIR_COORDINATES:
-        frame[c] = np.array(coordinates[c], dtype=float)
+    _check_names(table, "point", "point", "point {name!r} appears twice (first on line "
+                                          "{first})")
+    _check_coordinates(table)
     check_millimetres(table, PAIR_COORDINATES)
+    points = frame["point"].tolist()
     if method is not None and method in NEEDED and len(points) < NEEDED[method]:
         needs = ("at least five" if method == "general"
                  else "the six points of section 4")
@@ -372,52 +513,92 @@ def read_pair(path, method=None) -> PairInput:
                      roles, table.lines, gruber)
 
 
-def _one_picture_only(table, row, point):
-    """A point with both coordinates of one picture empty is measured on the other only."""
+def _first_row(mask):
+    """The first row where ``mask`` holds, or None."""
+    rows = np.flatnonzero(mask)
+    return int(rows[0]) if rows.size else None
+
+
+def _check_names(table, columns, what, twice=None):
+    """The names in ``columns`` (one, or several naming a line together) are not empty
+    (``the {what} has no name``) and, unless ``twice`` is None, not repeated (``twice``,
+    formatted with the ``name``, the ``key`` of all columns and the line of its ``first``
+    appearance), both at the first line at fault."""
+    columns = [columns] if isinstance(columns, str) else list(columns)
     frame = table.frame
-    empty = {side: frame[f"x_{side}"].iat[row] == "" and frame[f"y_{side}"].iat[row] == ""
+    empty = np.zeros(len(frame), dtype=bool)
+    for column in columns:
+        empty |= (frame[column] == "").to_numpy()
+    repeated = (np.zeros_like(empty) if twice is None
+                else frame.duplicated(columns, keep="first").to_numpy() & ~empty)
+    row = _first_row(empty | repeated)
+    if row is None:
+        return
+    if empty[row]:
+        raise InputError(f"{table.where(row)}: the {what} has no name")
+    key = frame[columns].iloc[row]
+    first = _first_row((frame[columns] == key).all(axis=1).to_numpy())
+    name = key.iloc[0] if len(columns) == 1 else tuple(key)
+    raise InputError(f"{table.where(row)}: " + twice.format(name=name, key=tuple(key),
+                                                              first=table.lines[first]))
+
+
+def _check_coordinates(table):
+    """The four coordinates of every point of a pair as floats (in place), or the first
+    line at fault: no coordinates, one picture only (both of its coordinates empty), a
+    value that is not a finite number."""
+    frame = table.frame
+    empty = {side: ((frame[f"x_{side}"] == "") & (frame[f"y_{side}"] == "")).to_numpy()
              for side in ("left", "right")}
-    if empty["left"] and empty["right"]:
-        raise InputError(f"{table.where(row)}: point {point!r} has no coordinates")
-    for side, other in (("left", "right"), ("right", "left")):
-        if empty[side]:
+    faults = [(_first_row(empty["left"] & empty["right"]), 0, "none"),
+              (_first_row(empty["left"]), 1, "left"), (_first_row(empty["right"]), 2, "right")]
+    values = {}
+    for rank, c in enumerate(PAIR_COORDINATES, start=3):
+        values[c], bad = _parse_floats(frame[c].tolist())
+        faults.append((bad, rank, c))
+    found = [f for f in faults if f[0] is not None]
+    if found:
+        row, _, what = min(found, key=lambda f: (f[0], f[1]))
+        point = frame["point"].iat[row]
+        if what == "none":
+            raise InputError(f"{table.where(row)}: point {point!r} has no coordinates")
+        if what in ("left", "right"):
+            other = "right" if what == "left" else "left"
             raise InputError(f"{table.where(row)}: point {point!r} is measured on the {other} "
-                             f"picture only (x_{side}, y_{side} are empty); every point of a "
+                             f"picture only (x_{what}, y_{what} are empty); every point of a "
                              f"pair must be measured on both pictures")
+        _number(frame[what].iat[row], table.where(row), what)
+    for c in PAIR_COORDINATES:
+        frame[c] = values[c]
 
 
 def _read_roles(table):
-    """The ``gruber`` column: role (1-6) to row; a role twice or a bad value is an error."""
-    roles = {}
-    for row, value in enumerate(table.frame["gruber"]):
-        if value == "":
-            continue
+    """The ``gruber`` column: role (1-6) to row; a role twice or a bad value is an error
+    (at the first line at fault)."""
+    texts = table.frame["gruber"].tolist()
+    given = np.array([t != "" for t in texts], dtype=bool)
+    numbers = np.full(len(texts), np.nan)
+    for row in np.flatnonzero(given):
         try:
-            number = float(value)
+            numbers[row] = float(texts[row])
         except ValueError:
-            number = math.nan
-        if not (number.is_integer() and 1 <= number <= 6):
+            pass
+    valid = given & np.isin(numbers, np.arange(1.0, 7.0))
+    roles = pd.Series(np.where(valid, numbers, np.nan))
+    repeated = roles.duplicated(keep="first").to_numpy() & valid
+    row = _first_row((given & ~valid) | repeated)
+    if row is not None:
+        if not valid[row]:
             raise InputError(f"{table.where(row)}: gruber must be 1 to 6 (or empty), "
-                             f"not {value!r}")
-        role = int(number)
-        if role in roles:
-            raise InputError(f"{table.where(row)}: gruber role {role} is given twice "
-                             f"(first on line {table.lines[roles[role]]})")
-        roles[role] = row
-    return roles
+                             f"not {texts[row]!r}")
+        first = _first_row(numbers == numbers[row])
+        raise InputError(f"{table.where(row)}: gruber role {int(numbers[row])} is given twice "
+                         f"(first on line {table.lines[first]})")
+    return {int(numbers[row]): int(row) for row in np.flatnonzero(valid)}
 
 
 PHOTOS_COLUMNS = ("photo", "point", "x", "y")
 CONTROL_COLUMNS = ("point", "X", "Y", "Z")
-
-
-def _names(table, column, what):
-    """The non-empty names of a column (an error names the line of an empty one)."""
-    names = table.frame[column].tolist()
-    for row, name in enumerate(names):
-        if name == "":
-            raise InputError(f"{table.where(row)}: the {what} has no name")
-    return names
 
 
 def read_photos(path) -> Table:
@@ -438,14 +619,10 @@ def read_photos(path) -> Table:
         point measured twice on one photograph; coordinates that are not millimetres.
     """
     table = read_table(path, PHOTOS_COLUMNS, numeric=("x", "y"))
-    photos = _names(table, "photo", "photograph")
-    points = _names(table, "point", "point")
-    seen = {}
-    for row, key in enumerate(zip(photos, points)):
-        if key in seen:
-            raise InputError(f"{table.where(row)}: point {key[1]!r} is measured twice on "
-                             f"photograph {key[0]!r} (first on line {table.lines[seen[key]]})")
-        seen[key] = row
+    _check_names(table, "photo", "photograph")
+    _check_names(table, ("photo", "point"), "point",
+                 "point {key[1]!r} is measured twice on photograph {key[0]!r} (first on line "
+                 "{first})")
     check_millimetres(table, ("x", "y"))
     return table
 
@@ -467,10 +644,6 @@ def read_control(path) -> Table:
         Everything :func:`read_table` raises; a control point without a name or given twice.
     """
     table = read_table(path, CONTROL_COLUMNS, numeric=("X", "Y", "Z"))
-    seen = {}
-    for row, point in enumerate(_names(table, "point", "control point")):
-        if point in seen:
-            raise InputError(f"{table.where(row)}: control point {point!r} is given twice "
-                             f"(first on line {table.lines[seen[point]]})")
-        seen[point] = row
+    _check_names(table, "point", "control point",
+                 "control point {name!r} is given twice (first on line {first})")
     return table

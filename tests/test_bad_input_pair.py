@@ -106,13 +106,16 @@ def test_misspelled_column(capsys, tmp_path, good):
     assert isinstance(same_message_from_api(path, line), InputError)
 
 
-def test_column_in_the_wrong_case_is_named(capsys, tmp_path, good):
-    _, _, lines = good
-    path = write(tmp_path, "a.csv", "\n".join([lines[0].replace("point", "Point")]
-                                              + lines[1:]) + "\n")
-    assert bad(capsys, "pair", path, "--focal", 152) == (
-        f"jerie: {path}:1: missing column 'point' (is 'Point' a misspelling?); the header "
-        f"must have point,x_left,y_left,x_right,y_right")
+def test_columns_in_another_case_are_accepted(capsys, tmp_path, good):
+    _, path, lines = good
+    upper = write(tmp_path, "a.csv", "\n".join([lines[0].replace("point", "Point")
+                                                 .replace("x_right", "X_RIGHT")]
+                                                + lines[1:]) + "\n")
+    same_numbers(read_pair(upper), read_pair(path))
+    status, out, err = jerie(capsys, "pair", upper, "--focal", 152, "--json")
+    assert (status, err) == (0, "")
+    assert json.loads(out) == json.loads(jerie(capsys, "pair", path, "--focal", 152,
+                                               "--json")[1])
 
 
 def test_missing_columns(capsys, tmp_path):
