@@ -7,15 +7,22 @@ wrong``, and exit status 2; a pair that does not converge exits with status 3. W
 numpy's floating-point warnings are not shown (a run-away approximation is reported as not
 converged). Never a traceback: an unexpected exception (a bug) is one line too, exit status
 1, with the traceback only when the environment variable ``JERIE_TRACEBACK`` is set.
+
+Options are checked while the command line is parsed (:mod:`jerie.commands.options`), before
+any file is read. A console that cannot show a character (``PYTHONIOENCODING=cp1252`` or
+``ascii``) gets a plain fallback, ``omega`` for ω, ``-0d46'42"`` for -0°46'42", or an
+escape (:func:`plain`).
 """
 
 from __future__ import annotations
 
 import argparse
+import codecs
 import importlib
 import os
 import sys
 import traceback
+import unicodedata
 import warnings
 
 from .errors import JerieError
@@ -24,10 +31,13 @@ COMMANDS = ("pair", "strip", "study", "sheet")
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse, but its errors are one line in the project's form."""
+    """argparse, but its errors are one line in the project's form:
+    ``jerie: pair: what is wrong (see jerie pair --help)``, exit status 2."""
 
     def error(self, message):
-        self.exit(2, f"jerie: {self.prog.split()[-1]}: {message} (see --help)\n")
+        command = self.prog.split()[1:]
+        where = f"{command[-1]}: " if command else ""
+        self.exit(2, f"jerie: {where}{message} (see {self.prog} --help)\n")
 
 
 def build_parser():
@@ -38,7 +48,66 @@ def build_parser():
     sub.required = True
     for name in COMMANDS:
         importlib.import_module(f"jerie.commands.{name}").add_parser(sub)
+    parser.commands = sub.choices
     return parser
+
+
+PLAIN = {"\u00b0": "d", "\u2032": "'", "\u2033": '"', "\u00b7": "*", "\u00d7": "x",
+         "\u2212": "-", "\u2013": "-", "\u2014": "-", "\u00b1": "+-", "\u2264": "<=",
+         "\u2265": ">=", "\u2260": "!=", "\u2248": "~", "\u221e": "inf", "\u221a": "sqrt",
+         "\u2211": "Sum", "\u2192": "->", "\u2018": "'", "\u2019": "'", "\u201c": '"',
+         "\u201d": '"', "\u00b2": "^2", "\u00b3": "^3", "\u0304": "bar", "\u00b5": "mu",
+         "\u00a0": " "}
+"""Plain (ASCII) spellings of the characters of jerie's output that have no decomposition
+to ASCII; Greek letters are spelled by name (``omega``, ``Phi``), accented letters lose
+their accents, sub- and superscript digits become digits (:func:`plain`)."""
+
+
+def _plain_char(char):
+    """The plain spelling of one character, or None."""
+    if char in PLAIN:
+        return PLAIN[char]
+    name = unicodedata.name(char, "")
+    for prefix, case in (("GREEK SMALL LETTER ", str.lower), ("GREEK CAPITAL LETTER ",
+                                                                str.capitalize)):
+        if name.startswith(prefix) and " " not in name[len(prefix):]:
+            return case(name[len(prefix):])
+    decomposed = "".join(c for c in unicodedata.normalize("NFKD", char)
+                         if not unicodedata.combining(c))
+    return decomposed if decomposed and decomposed.isascii() else None
+
+
+def plain(error):
+    """The error handler ``jerie-plain`` of the console's streams: characters the console's
+    encoding cannot show are written plain (:data:`PLAIN`, Greek letters by name, ``mu m``
+    for μm), else escaped (``\\u2207``; an undecodable byte of a file name as ``\\xff``)."""
+    if not isinstance(error, UnicodeEncodeError):
+        raise error
+    text, out = error.object, []
+    for i in range(error.start, error.end):
+        char, code = text[i], ord(text[i])
+        spelled = _plain_char(char)
+        if spelled is None:
+            spelled = (f"\\x{code - 0xDC00:02x}" if 0xDC80 <= code <= 0xDCFF   # surrogateescape
+                       else char.encode("ascii", "backslashreplace").decode("ascii"))
+        elif (spelled.isalpha() and len(spelled) > 1 and i + 1 < len(text)
+              and text[i + 1].isascii() and text[i + 1].isalpha()):
+            spelled += " "                              # μm: mu m
+        out.append(spelled)
+    return "".join(out), error.end
+
+
+codecs.register_error("jerie-plain", plain)
+
+
+def _console(handlers=("jerie-plain", "jerie-plain")):
+    """Set the encoding error handlers of stdout and stderr; returns the previous ones."""
+    previous = []
+    for stream, handler in zip((sys.stdout, sys.stderr), handlers):
+        previous.append(getattr(stream, "errors", None))
+        if handler and hasattr(stream, "reconfigure"):
+            stream.reconfigure(errors=handler)
+    return previous
 
 
 def _warn(message, category, filename, lineno, file=None, line=None):
@@ -53,12 +122,26 @@ def main(argv=None):
     0 done, 1 an internal error (a bug: please report it), 2 bad input or options (one
     line on stderr, nothing on stdout), 3 an approximation that did not converge.
     """
+    previous = _console()
+    try:
+        return _main(argv)
+    finally:
+        _console(previous)
+
+
+def _main(argv):
+    from .commands.options import stdin_once
+
     parser = build_parser()
-    args = parser.parse_args(argv)
     with warnings.catch_warnings():
         warnings.simplefilter("always", UserWarning)    # every warning, every time
         warnings.showwarning = _warn
         try:
+            args, extra = parser.parse_known_args(argv)     # options checked here
+            if extra:
+                command = parser.commands[args.command]
+                command.error(f"unrecognized arguments: {' '.join(extra)}")
+            stdin_once(args)
             return args.run(args) or 0
         except JerieError as error:
             print(f"jerie: {error}", file=sys.stderr)

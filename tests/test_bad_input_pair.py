@@ -431,7 +431,7 @@ def test_bad_focal_length(capsys, good, focal, message):
 def test_focal_not_a_number(capsys, good):
     _, path, _ = good
     assert bad(capsys, "pair", path, "--focal", "152mm") == (
-        "jerie: pair: argument --focal: invalid float value: '152mm' (see --help)")
+        "jerie: --focal 152mm: the principal distance must be a number of mm")
 
 
 def test_orient_pair_refuses_a_non_positive_focal_length(good):

@@ -106,13 +106,50 @@ def test_bad_focal_length(capsys, good, focal, message):
 
 
 def test_output_that_cannot_be_written(capsys, tmp_path, good):
+    # one rule for both outputs: the folder above must exist (a mistyped path is refused,
+    # not created), checked before any work
     _, path, _ = good
-    book = tmp_path / "no such folder" / "forms.xlsx"
+    missing = tmp_path / "no such folder"
+    book = missing / "forms.xlsx"
     assert sheet(capsys, path, "--xlsx", book) == (
-        f"jerie: {book}: cannot write the workbook (No such file or directory)")
+        f"jerie: --xlsx {book}: the folder {missing} does not exist (jerie creates no folders "
+        f"above an output: make it first)")
+    assert sheet(capsys, path, "--csv", missing / "forms") == (
+        f"jerie: --csv {missing / 'forms'}: the folder {missing} does not exist (jerie creates "
+        f"no folders above an output: make it first)")
+    assert not missing.exists()
     blocker = write(tmp_path, "a file", "")
     assert sheet(capsys, path, "--csv", blocker / "forms") == (
-        f"jerie: {blocker / 'forms'}: cannot write the forms (Not a directory)")
+        f"jerie: --csv {blocker / 'forms'}: {blocker} is a file, not a folder")
+    assert sheet(capsys, path, "--csv", blocker) == f"jerie: --csv {blocker}: is a file, not a folder"
+    assert sheet(capsys, path, "--xlsx", tmp_path) == (
+        f"jerie: --xlsx {tmp_path}: is a folder; give a file name (for example "
+        f"{tmp_path / 'forms.xlsx'})")
+    assert sheet(capsys, path, "--xlsx", "") == "jerie: --xlsx '': the file name is empty"
+
+
+def test_csv_folder_is_created_in_an_existing_folder(capsys, tmp_path, good):
+    _, path, _ = good
+    status, out, err = jerie(capsys, "sheet", path, "--focal", 152, "--csv", tmp_path / "forms",
+                             "--xlsx", tmp_path / "forms.xlsx")
+    assert (status, err) == (0, "")
+    assert list((tmp_path / "forms").glob("*.csv"))
+    assert (tmp_path / "forms.xlsx").stat().st_size > 0
+
+
+@pytest.mark.parametrize("desk", [[], ["--desk"]])
+def test_too_many_points_for_the_forms(capsys, tmp_path, desk):
+    from jerie.synthetic import synthetic_pair
+
+    path = tmp_path / "large.csv"
+    synthetic_pair(seed=3, relief=0.2, extra_points=95).write_csv(path, decimals=6)
+    assert sheet(capsys, path, *desk) == (
+        f"jerie: {path}: 101 points; the computing forms are for a hand computation of at "
+        f"most 100 points (jerie pair orients larger files)")
+    hundred = tmp_path / "hundred.csv"
+    synthetic_pair(seed=3, relief=0.2, extra_points=94).write_csv(hundred, decimals=6)
+    status, out, err = jerie(capsys, "sheet", hundred, "--focal", 152, "--counts")
+    assert (status, err) == (0, "") and out
 
 
 def test_no_convergence_gives_the_last_parallaxes(capsys, tmp_path):

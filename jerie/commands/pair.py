@@ -7,12 +7,13 @@ import math
 
 import numpy as np
 
-from ..errors import GeometryError, InputError, NotConverged
-from ..io import check_focal, read_pair
+from ..errors import GeometryError, NotConverged
+from ..io import read_pair
 from ..pair import DIVERGED_MM, METHODS, orient_pair
 from ..parallax import ELEMENTS
 from ..points import assign_roles
 from ..rotation import to_wolf
+from . import options
 
 CONVENTIONS = ("jerie", "wolf")
 
@@ -29,9 +30,10 @@ def add_parser(sub):
             "assigned by nearest ideal position)."),
         epilog="Exit status: 0 converged, 2 bad input, 3 no convergence (or remaining "
                "y-parallaxes above --max-parallax).")
-    p.add_argument("file", metavar="FILE.csv", help="the pair's picture coordinates (mm)")
+    p.add_argument("file", metavar="FILE.csv", type=options.input_file,
+                   help="the pair's picture coordinates (mm; - reads standard input)")
     add_orientation_options(p)
-    p.add_argument("--bx", type=float, metavar="BX",
+    p.add_argument("--bx", type=options.base_component, metavar="BX",
                    help="base component bx (any unit): also print by and bz in that unit")
     p.add_argument("--convention", choices=CONVENTIONS, default="jerie",
                    help="convention of the printed elements: Jerie's, or Wolf & Dewitt's "
@@ -48,40 +50,22 @@ MAX_PARALLAX_MM = 0.02
 def add_orientation_options(parser, what="the pair"):
     """The options of pair and strip: --focal, --method, --tolerance, --max-iterations,
     --max-parallax (section 12's "required tolerances" of the remaining y-parallaxes)."""
-    parser.add_argument("--focal", type=float, required=True, metavar="F",
+    parser.add_argument("--focal", type=options.focal, required=True, metavar="F",
                         help="principal distance f in mm")
     parser.add_argument("--method", choices=METHODS, default="general",
                         help="approximate elements by flat terrain (15), mountainous terrain "
                              "(18), or least squares of (14) over all points (default: general)")
-    parser.add_argument("--tolerance", type=float, default=1e-4, metavar="MM",
+    parser.add_argument("--tolerance", type=options.tolerance, default=1e-4, metavar="MM",
                         help=f"stop the approximation of {what} when no y-parallax changes by "
                              f"more than this (mm; default 0.0001)")
-    parser.add_argument("--max-iterations", type=int, default=50, metavar="N",
+    parser.add_argument("--max-iterations", type=options.max_iterations, default=50,
+                        metavar="N",
                         help=f"give up on {what} after N approximations (default 50)")
     parser.add_argument(
-        "--max-parallax", type=float, default=MAX_PARALLAX_MM, metavar="MM",
+        "--max-parallax", type=options.max_parallax, default=MAX_PARALLAX_MM, metavar="MM",
         help="the required tolerance of the remaining y-parallaxes (section 12): a larger "
              "one after the approximation has settled is a blunder in the readings or a "
              f"false fixed point, exit status 3 (mm; default {MAX_PARALLAX_MM:g})")
-
-
-def check_options(args):
-    """The numeric options shared by pair and strip: --focal, --tolerance, --max-iterations.
-
-    Raises
-    ------
-    InputError
-        ``--focal F: ...`` (:func:`jerie.io.check_focal`), a tolerance that is not a
-        positive number, fewer than one iteration.
-    """
-    check_focal(args.focal)
-    if not (math.isfinite(args.tolerance) and args.tolerance > 0):
-        raise InputError(f"--tolerance {args.tolerance:g}: must be a positive number of mm")
-    if args.max_iterations < 1:
-        raise InputError(f"--max-iterations {args.max_iterations}: must be at least 1")
-    if not (math.isfinite(args.max_parallax) and args.max_parallax > 0):
-        raise InputError(f"--max-parallax {args.max_parallax:g}: must be a positive number "
-                         f"of mm")
 
 
 def orient_file(args):
@@ -94,14 +78,11 @@ def orient_file(args):
     Raises
     ------
     InputError, GeometryError
-        Bad options, a bad file (:func:`jerie.io.read_pair`), degenerate geometry (the
-        message starts with the file name).
+        A bad file (:func:`jerie.io.read_pair`), a tolerance finer than float64 resolves
+        for it, degenerate geometry (the message starts with the file name).
     """
-    check_options(args)
-    if args.bx is not None and not (math.isfinite(args.bx) and args.bx != 0):
-        raise InputError(f"--bx {args.bx:g}: the base component must be a finite number, "
-                         f"not zero")
     data = read_pair(args.file, method=args.method)
+    options.check_resolution(data.path, args, data.x, data.y, data.x_star, data.y_star)
     roles = None
     try:
         if args.method != "general":

@@ -14,8 +14,9 @@ import numpy as np
 from ..hand.desk import ANGLE_UNITS, DeskCalculator
 from ..errors import GeometryError, InputError, NotConverged
 from ..hand.example import F as EXAMPLE_F
-from ..io import check_focal, read_pair
+from ..io import read_pair
 from ..points import assign_roles
+from . import options
 from .pair import in_file, not_converged_message
 
 METHODS = ("mountain", "flat")
@@ -34,10 +35,10 @@ def add_parser(sub):
             "strip over mountainous terrain in desk-calculator arithmetic, with the float64 "
             "run and the derived bound of their difference."),
         epilog="Exit status: 0 done, 2 bad input, 3 no convergence.")
-    p.add_argument("file", metavar="FILE.csv", nargs="?",
+    p.add_argument("file", metavar="FILE.csv", nargs="?", type=options.input_file,
                    help="a dependent pair (the 'jerie pair' format); default: the built-in "
                         "worked example")
-    p.add_argument("--focal", type=float, metavar="F",
+    p.add_argument("--focal", type=options.focal, metavar="F",
                    help=f"principal distance f in mm (needed with FILE.csv; the built-in "
                         f"example has f = {EXAMPLE_F:g})")
     p.add_argument("--desk", action="store_true",
@@ -47,13 +48,15 @@ def add_parser(sub):
                    help="approximate elements by mountainous (18, default) or flat terrain (15)")
     p.add_argument("--angles", choices=ANGLE_UNITS, default="sexagesimal",
                    help="angles of the desk calculator's tables and forms (default sexagesimal)")
-    p.add_argument("--tolerance", type=float, metavar="MM",
+    p.add_argument("--tolerance", type=options.tolerance, metavar="MM",
                    help="stop when no y-parallax changes by more than this (mm; default "
                         "0.002 on the desk calculator, 0.0001 in float64)")
-    p.add_argument("--max-iterations", type=int, default=50, metavar="N",
+    p.add_argument("--max-iterations", type=options.max_iterations, default=50, metavar="N",
                    help="give up after N approximations (default 50)")
-    p.add_argument("--csv", metavar="DIR", help="write every form as CSV into DIR")
-    p.add_argument("--xlsx", metavar="OUT.xlsx",
+    p.add_argument("--csv", metavar="DIR", type=options.output_folder("--csv"),
+                   help="write every form as CSV into DIR (created if missing; the folder "
+                        "above it must exist)")
+    p.add_argument("--xlsx", metavar="OUT.xlsx", type=options.output_file("--xlsx"),
                    help="write the live spreadsheet: a sheet per form, every computed cell a "
                         "formula (float64), a sheet Result with the final elements")
     p.add_argument("--counts", action="store_true",
@@ -64,10 +67,6 @@ def add_parser(sub):
 
 
 def _check(args):
-    if args.tolerance is not None and not args.tolerance > 0:
-        raise InputError(f"--tolerance {args.tolerance:g}: must be a positive number of mm")
-    if args.max_iterations < 1:
-        raise InputError(f"--max-iterations {args.max_iterations}: must be at least 1")
     if args.file is None:
         if args.focal is not None and args.focal != EXAMPLE_F:
             raise InputError(f"--focal {args.focal:g}: the built-in example has "
@@ -77,8 +76,9 @@ def _check(args):
     if args.focal is None:
         raise InputError(f"{args.file}: --focal F (the principal distance in mm) is needed "
                          f"with FILE.csv")
-    check_focal(args.focal)
     data = read_pair(args.file, method=args.method)
+    options.check_form_size(data)
+    options.check_resolution(data.path, args, data.x, data.y, data.x_star, data.y_star)
     try:
         roles = data.roles if data.roles is not None else assign_roles(
             data.x, data.y, data.x_star, data.y_star, where=data.path)

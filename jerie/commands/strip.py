@@ -11,7 +11,8 @@ from ..errors import JerieWarning, NotConverged
 from ..io import read_control, read_photos
 from ..pair import PairResult
 from ..strip import LEVELLINGS, form_strip
-from .pair import add_orientation_options, check_options, history_records
+from . import options
+from .pair import add_orientation_options, history_records
 
 
 def add_parser(sub):
@@ -30,10 +31,11 @@ def add_parser(sub):
             "points of the first model are used."),
         epilog="Exit status: 0 done, 2 bad input, 3 a model did not converge (or kept "
                "remaining y-parallaxes above --max-parallax).")
-    p.add_argument("file", metavar="PHOTOS.csv", help="picture coordinates (mm) of every point "
-                   "on every photograph")
+    p.add_argument("file", metavar="PHOTOS.csv", type=options.input_file,
+                   help="picture coordinates (mm) of every point on every photograph (- reads "
+                        "standard input)")
     add_orientation_options(p, what="a model")
-    p.add_argument("--control", required=True, metavar="CONTROL.csv",
+    p.add_argument("--control", required=True, metavar="CONTROL.csv", type=options.input_file,
                    help="ground coordinates of control points: point,X,Y,Z (m, Z the height)")
     p.add_argument("--levelling", choices=LEVELLINGS, default="exact",
                    help="apply the model rotation Phi, Omega exactly (default) or once to "
@@ -58,8 +60,8 @@ def form_file(args):
         A model did not converge (its photographs in ``model``, its PairResult in
         ``result``).
     """
-    check_options(args)
     photos = read_photos(args.file)
+    options.check_resolution(photos.path, args, photos.frame["x"], photos.frame["y"])
     control = read_control(args.control)
     strip = form_strip(photos.frame, args.focal, control.frame, method=args.method,
                        tolerance=args.tolerance, max_iterations=args.max_iterations,

@@ -6,8 +6,8 @@ import importlib
 import json
 import time
 
-from ..errors import InputError
 from ..studies import STUDIES, module_name
+from . import options
 
 
 def add_parser(sub):
@@ -24,9 +24,10 @@ def add_parser(sub):
             "Default sizes finish in under 30 s; --trials sets the full size."))
     p.add_argument("name", metavar="NAME", choices=STUDIES,
                    help="one of: " + ", ".join(STUDIES))
-    p.add_argument("--trials", type=int, metavar="N",
+    p.add_argument("--trials", type=options.trials, metavar="N",
                    help="trials (pairs or strips per case); default: the study's quick size")
-    p.add_argument("--seed", type=int, default=0, metavar="S", help="random seed (default 0)")
+    p.add_argument("--seed", type=options.seed, default=0, metavar="S",
+                   help="random seed, a whole number 0 or more (default 0)")
     p.add_argument("--json", action="store_true",
                    help="print a list of records (the study's main table) as JSON")
     p.add_argument("--no-progress", action="store_true",
@@ -36,8 +37,6 @@ def add_parser(sub):
 
 
 def run(args):
-    if args.trials is not None and args.trials < 2:
-        raise InputError(f"--trials {args.trials}: must be at least 2")
     module = importlib.import_module(f"jerie.studies.{module_name(args.name)}")
     start = time.perf_counter()
     report = module.report(trials=args.trials, seed=args.seed,
