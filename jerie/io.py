@@ -162,8 +162,8 @@ def _text_lines(name, raw):
             kind = {";": "semicolons", "\t": "tabs"}.get(separator.group(1),
                                                         repr(separator.group(1)))
             raise InputError(f"{name}:{numbers[0]}: the columns are separated by {kind} "
-                             f"(the line {lines[0].strip()}); jerie reads comma-separated "
-                             f"files (decimal point, not comma)")
+                             f"(the line {lines[0].strip(' ')!r}); jerie reads "
+                             f"comma-separated files (decimal point, not comma)")
     return numbers, lines
 
 

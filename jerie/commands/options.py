@@ -199,7 +199,13 @@ def check_resolution(where, args, *coordinates, names=("--tolerance", "--max-par
         if value is not None and value < smallest:
             raise InputError(f"{where}: {name} {value:g} mm is below what float64 resolves "
                              f"for these coordinates (rays up to {ray:.0f} mm long): the "
-                             f"smallest sensible value is {smallest:.2g} mm")
+                             f"smallest sensible value is {_rounded_up(smallest):.2g} mm")
+
+
+def _rounded_up(value):
+    """``value`` rounded up to two significant digits (so that the value shown is accepted)."""
+    unit = 10.0 ** (math.floor(math.log10(value)) - 1)
+    return math.ceil(value / unit) * unit
 
 
 MAX_FORM_POINTS = 100
