@@ -151,7 +151,7 @@ def _text_lines(name, raw):
     text = text.replace("\r\n", "\n").replace("\r", "\n")
     numbers, lines = [], []
     for i, line in enumerate(text.split("\n")):
-        if line.strip(" \t,") and not line.lstrip().startswith("#"):
+        if line.replace(",", "").strip() and not line.lstrip().startswith("#"):
             numbers.append(i + 1)
             lines.append(line)
     if lines:
@@ -258,6 +258,10 @@ def read_table(path, required, optional=(), numeric=()):
     JerieWarning
         Unknown columns: they are ignored.
     """
+    asked = [c.lower() for c in (*required, *optional)]
+    if len(set(asked)) < len(asked):
+        raise ValueError(f"columns asked for twice (names are compared regardless of case): "
+                         f"{', '.join((*required, *optional))}")
     name, raw = _read_bytes(path)
     numbers, lines = _text_lines(name, raw)
     if not lines:
@@ -322,18 +326,17 @@ def _check_header(name, line, header, required, optional):
             raise InputError(f"{name}:{line}: the columns are separated by {separator}; "
                              f"jerie reads comma-separated files (decimal point, not comma) "
                              f"with the header {','.join(required)}")
-        hint = _closest(missing[0], [h for h in header if h.lower() not in canonical])
+        asked = {c.lower() for c in required}
+        hint = _closest(missing[0], [h for h in header if h.lower() not in asked])
         s = "s" if len(missing) > 1 else ""
         raise InputError(f"{name}:{line}: missing column{s} "
                          + ", ".join(repr(c) for c in missing)
                          + (f" (is {hint!r} a misspelling?)" if hint else "")
                          + f"; the header must have {','.join(required)}")
-    named = [h for h in lowered if h]
-    duplicated = [h for h in dict.fromkeys(named) if named.count(h) > 1]
+    named = [canonical.get(h.lower(), h) for h in header if h]    # known names in any case
+    duplicated = sorted({h for h in named if named.count(h) > 1})
     if duplicated:
-        first = min(duplicated, key=lambda h: canonical.get(h, header[lowered.index(h)]))
-        shown = canonical.get(first, header[lowered.index(first)])
-        raise InputError(f"{name}:{line}: column {shown!r} appears twice in the header")
+        raise InputError(f"{name}:{line}: column {duplicated[0]!r} appears twice in the header")
     unknown = [h if h else f"(unnamed column {i + 1})" for i, h in enumerate(header)
                if h.lower() not in canonical]
     if unknown:

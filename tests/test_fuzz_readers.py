@@ -1,6 +1,8 @@
 """Fuzzing the CSV readers (issue 7): any byte string gives either a parsed table or the
 project's error (:class:`jerie.errors.InputError`, a one-line message naming the file),
-never another exception. Random bytes, then CSV-like text with random headers (known,
+never another exception; and the same table or message, line number included, as the
+line-by-line readers the vectorized ones replaced (:mod:`line_by_line_readers`), wherever
+their rules still apply. Random bytes, then CSV-like text with random headers (known,
 misspelled and unknown columns), fields (numbers, words, NaN, quotes, commas, blanks) and
 line endings, which reach the deeper checks; and a few hundred such pair files through the
 whole ``jerie pair`` command (exit status 0, 2 or 3, never a traceback).
@@ -11,6 +13,7 @@ from __future__ import annotations
 import contextlib
 import io
 import math
+import re
 import warnings
 
 import numpy as np
@@ -20,8 +23,10 @@ from hypothesis import strategies as st
 
 from jerie import cli
 from jerie.errors import InputError
-from jerie.io import (CONTROL_COLUMNS, PAIR_COLUMNS, PHOTOS_COLUMNS, read_control, read_pair,
-                      read_photos, read_table)
+from jerie.io import (CONTROL_COLUMNS, PAIR_COLUMNS, PHOTOS_COLUMNS, _parse_floats, read_control,
+                      read_pair, read_photos, read_table)
+
+import line_by_line_readers
 
 FUZZ = settings(max_examples=300, deadline=None,
                 suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
@@ -94,6 +99,8 @@ def csv_texts(draw, header=None):
        st.lists(st.sampled_from(KNOWN), max_size=3, unique=True), st.data())
 def test_read_table_with_random_headers(scratch, text, required, optional, data):
     optional = [c for c in optional if c not in required]
+    if len({c.lower() for c in required + optional}) < len(required + optional):
+        return                  # x and X both asked for: names are compared regardless of case
     numeric = data.draw(st.lists(st.sampled_from(required + optional or ["x"]), max_size=3,
                                  unique=True))
     table = read(read_table, scratch, text, required, optional=optional, numeric=numeric)
@@ -164,3 +171,134 @@ def test_pair_command_never_raises(scratch, data, method):
     if status == 2:
         assert out.getvalue() == ""
         assert len(err.getvalue().splitlines()) == 1, err.getvalue()
+
+
+# --- the vectorized readers against the line-by-line ones they replaced ---------------------
+
+def outcome(reader, path, *args, **kwargs):
+    """What a reader makes of a file: ("error", message) or ("table", columns, lines), with
+    the warnings' messages."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            result = reader(path, *args, **kwargs)
+        except InputError as error:
+            return ("error", str(error)), [str(w.message) for w in caught]
+    table = result.frame if hasattr(result, "frame") else result
+    if hasattr(result, "points"):                        # PairInput
+        got = (result.points, *(getattr(result, c).tolist() for c in ("x", "y", "x_star",
+                                                                       "y_star")),
+               None if result.roles is None else result.roles.tolist(), result.gruber)
+    else:
+        got = {c: table[c].tolist() for c in table.columns}
+    return ("table", got, np.asarray(result.lines).tolist()), [str(w.message) for w in caught]
+
+
+def old_rules_apply(data, known):
+    """False where the readers now accept more on purpose: a header column in another case
+    than its name, a first line ``sep=...``, a line of nothing but commas and spaces."""
+    encoding = "utf-16" if data[:2] in (b"\xff\xfe", b"\xfe\xff") else "utf-8-sig"
+    try:
+        text = data.decode(encoding)
+    except UnicodeDecodeError:
+        return True
+    lines = [line for line in text.replace("\r\n", "\n").replace("\r", "\n").split("\n")
+             if line.strip() and not line.lstrip().startswith("#")]
+    if not lines:
+        return True
+    if any(not line.replace(",", "").strip() for line in lines):
+        return False
+    if re.match(r'^\s*"?sep=', lines[0], re.IGNORECASE):
+        return False
+    header = [h.strip() for h in lines[0].split(",")]
+    lowered = {c.lower(): c for c in known}
+    return not any(h.lower() in lowered and h != lowered[h.lower()] for h in header)
+
+
+@FUZZ
+@given(csv_texts(), st.lists(st.sampled_from(KNOWN), min_size=1, max_size=4, unique=True),
+       st.lists(st.sampled_from(KNOWN), max_size=3, unique=True), st.data())
+def test_read_table_as_the_line_by_line_reader(scratch, text, required, optional, data):
+    optional = [c for c in optional if c not in required]
+    if len({c.lower() for c in required + optional}) < len(required + optional):
+        return                                           # x and X both asked for
+    numeric = data.draw(st.lists(st.sampled_from(required + optional), max_size=3,
+                                 unique=True))
+    if not old_rules_apply(text, required + optional):
+        event("accepted on purpose by the new reader")
+        return
+    scratch.write_bytes(text)
+    new = outcome(read_table, scratch, required, optional=optional, numeric=numeric)
+    old = outcome(line_by_line_readers.read_table, scratch, required, optional=optional,
+                  numeric=numeric)
+    assert new == old
+    event(new[0][0])
+
+
+@FUZZ
+@given(st.data())
+def test_readers_as_the_line_by_line_readers(scratch, data):
+    header = data.draw(headers)
+    text = data.draw(csv_texts(header=header))
+    if header == list(CONTROL_COLUMNS):
+        pairs = [(read_control, line_by_line_readers.read_control, {})]
+    elif len(header) == 4:
+        pairs = [(read_photos, line_by_line_readers.read_photos, {})]
+    else:
+        pairs = [(read_pair, line_by_line_readers.read_pair, {"method": m})
+                 for m in (None, "general", "mountain")]
+    if not old_rules_apply(text, header):
+        return
+    scratch.write_bytes(text)
+    for new_reader, old_reader, kwargs in pairs:
+        new = outcome(new_reader, scratch, **kwargs)
+        assert new == outcome(old_reader, scratch, **kwargs)
+        event(new[0][0])
+
+
+@st.composite
+def decorated(draw, files):
+    """A file of ``files`` as a spreadsheet or an editor may leave it: comment and blank
+    lines, spaces, quoted fields, empty trailing fields, any line ending, a byte-order mark."""
+    lines = draw(files).decode().splitlines()
+    out = []
+    for line in lines:
+        if draw(st.integers(0, 5)) == 0:
+            out.append(draw(st.sampled_from(["", "# reading", "   ", "\t"])))
+        fields = line.split(",")
+        for i, field in enumerate(fields):
+            how = draw(st.integers(0, 9))
+            if how == 0:
+                fields[i] = f'"{field}"'
+            elif how == 1:
+                fields[i] = f"  {field} "
+        out.append(",".join(fields) + draw(st.sampled_from(["", "", ",", ",,", ", "])))
+    end = draw(line_ends)
+    text = end.join(out) + draw(st.sampled_from(["", end]))
+    return (("\ufeff" if draw(st.booleans()) else "") + text).encode("utf-8")
+
+
+@FUZZ
+@given(st.one_of(pair_files(), decorated(pair_files())))
+def test_pair_files_as_the_line_by_line_reader(scratch, data):
+    scratch.write_bytes(data)
+    for method in (None, "flat"):
+        new = outcome(read_pair, scratch, method=method)
+        assert new == outcome(line_by_line_readers.read_pair, scratch, method=method)
+        event(f"{method}: {new[0][0]}")
+
+
+@settings(max_examples=500, deadline=None)
+@given(st.lists(st.one_of(fields, st.text(max_size=8)), min_size=1, max_size=6))
+def test_numbers_as_python_reads_them(texts):
+    values, bad = _parse_floats(texts)
+    for row, text in enumerate(texts):
+        try:
+            value = float(text)
+        except ValueError:
+            value = None
+        if value is None or not math.isfinite(value):
+            assert bad == row
+            return
+        assert values[row] == value or (value == 0 and values[row] == 0)
+    assert bad is None
