@@ -1,10 +1,17 @@
 """Reading the measurement files: CSV tables with a header line, millimetres.
 
 Accepted as they come: a byte-order mark, Windows (and old Macintosh) line endings, blank
-lines, ``#`` comment lines, spaces around the values and empty trailing fields. Every
-problem is reported as a :class:`~jerie.errors.InputError` whose message names the file
-and, where one applies, the line: ``FILE:LINE: what is wrong``. Unknown columns are not
-an error: they give a :class:`~jerie.errors.JerieWarning` and are ignored.
+lines, ``#`` comment lines, spaces around the values, empty trailing fields, column names in
+any case, and what spreadsheets add: a first line ``sep=,`` and empty rows (``,,,,,``).
+``-`` reads standard input. Every problem is reported as a :class:`~jerie.errors.InputError`
+whose message names the file and, where one applies, the line: ``FILE:LINE: what is
+wrong``. Unknown columns are not an error: they give a :class:`~jerie.errors.JerieWarning`
+and are ignored.
+
+The reading is bounded: a file must show a line end and no NUL byte in its first megabyte
+(:data:`HEAD_BYTES`; ``/dev/zero`` is refused at once) and be at most :data:`MAX_BYTES`
+long. The checks are vectorized over the lines; each fault is reported at the first line
+that has one, as a line-by-line reading would.
 
 The three file formats (header line, then a line per reading):
 
@@ -214,11 +221,16 @@ def _parse_floats(texts):
     return values, (int(bad[0]) if bad.size else None)
 
 
-def _first(*candidates):
-    """The first of several (row, rank, raise-function) faults, by row then rank; it raises."""
-    found = [c for c in candidates if c[0] is not None]
+def _raise(error):
+    raise error
+
+
+def _first(*faults):
+    """Raise the first of several faults (row or None, rank on the line, a function that
+    raises it): by row, then by rank."""
+    found = [f for f in faults if f[0] is not None]
     if found:
-        min(found, key=lambda c: (c[0], c[1]))[2]()
+        min(found, key=lambda f: (f[0], f[1]))[2]()
 
 
 def read_table(path, required, optional=(), numeric=()):
@@ -281,35 +293,28 @@ def read_table(path, required, optional=(), numeric=()):
         if not any(field.strip() for field in rows[row][width:]):
             rows[row] = rows[row][:width]
             counts[row] = width
+    faults = []                                         # (row, rank on the line, raise it)
     wrong = np.flatnonzero(counts != width)
-    structure = None
     if wrong.size:
         row = int(wrong[0])
-
-        def structure():
-            raise InputError(f"{name}:{numbers[row]}: {counts[row]} field(s), but the header "
-                             f"(line {header_line}) has {width}: {','.join(header)}")
-        structure = (row, 1, structure)
+        message = (f"{name}:{numbers[row]}: {counts[row]} field(s), but the header (line "
+                   f"{header_line}) has {width}: {','.join(header)}")
+        faults.append((row, 1, lambda: _raise(InputError(message))))
     if broken is not None:
-        def unreadable(error=broken[1]):
-            raise error
-        if structure is None or broken[0] < structure[0]:
-            structure = (broken[0], 0, unreadable)
-    good = len(rows) if structure is None else structure[0]
+        faults.append((broken[0], 0, lambda: _raise(broken[1])))
+    good = min((f[0] for f in faults), default=len(rows))     # the lines before any fault
     columns = [c for c in (*required, *optional) if c in known]
-    data, faults = {}, []
+    data = {}
     for rank, c in enumerate(columns, start=2):
-        j = known[c]
-        texts = [fields[j].strip() for fields in rows[:good]]
+        texts = [fields[known[c]].strip() for fields in rows[:good]]
         if c in numeric:
-            values, bad = _parse_floats(texts)
+            data[c], bad = _parse_floats(texts)
             if bad is not None:
                 faults.append((bad, rank, lambda t=texts[bad], r=bad, c=c:
                                _number(t, f"{name}:{numbers[r]}", c)))
-            data[c] = values
         else:
             data[c] = texts
-    _first(*faults, structure or (None,))
+    _first(*faults)
     frame = pd.DataFrame(data, columns=columns, index=pd.RangeIndex(len(rows)))
     return Table(name, frame, np.array(numbers), header_line)
 
@@ -553,24 +558,28 @@ def _check_coordinates(table):
     frame = table.frame
     empty = {side: ((frame[f"x_{side}"] == "") & (frame[f"y_{side}"] == "")).to_numpy()
              for side in ("left", "right")}
-    faults = [(_first_row(empty["left"] & empty["right"]), 0, "none"),
-              (_first_row(empty["left"]), 1, "left"), (_first_row(empty["right"]), 2, "right")]
+
+    def nowhere(row):
+        raise InputError(f"{table.where(row)}: point {frame['point'].iat[row]!r} has no "
+                         f"coordinates")
+
+    def one_picture(row, side, other):
+        raise InputError(f"{table.where(row)}: point {frame['point'].iat[row]!r} is measured "
+                         f"on the {other} picture only (x_{side}, y_{side} are empty); every "
+                         f"point of a pair must be measured on both pictures")
+
+    def faults(row, rank, report):
+        return row, rank, lambda: report(row)
+
+    found = [faults(_first_row(empty["left"] & empty["right"]), 0, nowhere),
+             faults(_first_row(empty["left"]), 1, lambda r: one_picture(r, "left", "right")),
+             faults(_first_row(empty["right"]), 2, lambda r: one_picture(r, "right", "left"))]
     values = {}
     for rank, c in enumerate(PAIR_COORDINATES, start=3):
         values[c], bad = _parse_floats(frame[c].tolist())
-        faults.append((bad, rank, c))
-    found = [f for f in faults if f[0] is not None]
-    if found:
-        row, _, what = min(found, key=lambda f: (f[0], f[1]))
-        point = frame["point"].iat[row]
-        if what == "none":
-            raise InputError(f"{table.where(row)}: point {point!r} has no coordinates")
-        if what in ("left", "right"):
-            other = "right" if what == "left" else "left"
-            raise InputError(f"{table.where(row)}: point {point!r} is measured on the {other} "
-                             f"picture only (x_{what}, y_{what} are empty); every point of a "
-                             f"pair must be measured on both pictures")
-        _number(frame[what].iat[row], table.where(row), what)
+        found.append(faults(bad, rank, lambda r, c=c: _number(frame[c].iat[r],
+                                                               table.where(r), c)))
+    _first(*found)
     for c in PAIR_COORDINATES:
         frame[c] = values[c]
 
