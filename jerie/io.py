@@ -35,6 +35,7 @@ import re
 import sys
 import warnings
 from dataclasses import dataclass, field
+from operator import itemgetter
 
 import numpy as np
 import pandas as pd
@@ -156,11 +157,11 @@ def _text_lines(name, raw):
     if "\x00" in text:
         raise InputError(f"{name}: the file is not a CSV text file (it holds NUL characters)")
     text = text.replace("\r\n", "\n").replace("\r", "\n")
-    numbers, lines = [], []
-    for i, line in enumerate(text.split("\n")):
-        if line.replace(",", "").strip() and not line.lstrip().startswith("#"):
-            numbers.append(i + 1)
-            lines.append(line)
+    every = text.split("\n")
+    numbers = [i + 1 for i, line in enumerate(every)
+               if line[:1].isalnum() or (line.replace(",", "").strip()
+                                         and not line.lstrip().startswith("#"))]
+    lines = [every[i - 1] for i in numbers]
     if lines:
         separator = _SEPARATOR_LINE.match(lines[0])
         if separator and separator.group(1) == ",":
@@ -183,25 +184,46 @@ def _fields(name, line_no, line):
     return [field.strip() for field in rows[0]] if rows else []
 
 
-def _split(name, numbers, lines):
-    """The fields of every line (stripped), and the first line that the CSV rules cannot
-    read as (row, InputError), or None.
+def _commas_per_line(lines):
+    """The number of commas on each line, counted with numpy over the bytes of all lines."""
+    text = np.frombuffer("\n".join(lines).encode("utf-8"), dtype=np.uint8)
+    commas = np.concatenate([[0], np.cumsum(text == ord(","))])
+    ends = np.concatenate([np.flatnonzero(text == ord("\n")), [text.size]])
+    return np.diff(commas[np.concatenate([[0], ends])])
 
-    Lines without a quote are split at the commas; those with one (rare) go through the
-    csv module, line by line, as :func:`_fields`.
+
+def _split(name, numbers, lines, width):
+    """The fields of the lines: a function ``column(j, rows)`` giving field j of the first
+    ``rows`` lines (unstripped), the number of fields of every line (empty fields beyond
+    ``width`` not counted), and the first line that the CSV rules cannot read as (row,
+    InputError), or None.
+
+    Lines without a quote are split at the commas: when every line has ``width`` fields
+    (the common case) all at once, in one split of the whole text; lines with a quote (rare)
+    go through the csv module, line by line, as :func:`_fields`.
     """
+    quoted = any('"' in line for line in lines)
+    if not quoted:
+        counts = _commas_per_line(lines) + 1
+        if np.all(counts == width):
+            fields = ",".join(lines).split(",")
+            return (lambda j, rows: fields[j:rows * width:width]), counts, None
     rows, broken = [], None
     for row, line in enumerate(lines):
-        if '"' in line:
+        if quoted and '"' in line:
             try:
-                fields = _fields(name, numbers[row], line)
+                rows.append(_fields(name, numbers[row], line))
             except InputError as error:
                 broken = (row, error)
                 break
         else:
-            fields = line.split(",")
-        rows.append(fields)
-    return rows, broken
+            rows.append(line.split(","))
+    counts = np.fromiter(map(len, rows), dtype=int, count=len(rows))
+    for row in np.flatnonzero(counts > width):          # empty trailing fields
+        if not any(field.strip() for field in rows[row][width:]):
+            rows[row] = rows[row][:width]
+            counts[row] = width
+    return (lambda j, upto: list(map(itemgetter(j), rows[:upto]))), counts, broken
 
 
 def _parse_floats(texts):
@@ -286,13 +308,8 @@ def read_table(path, required, optional=(), numeric=()):
     numbers, lines = numbers[1:], lines[1:]
     if not lines:
         raise InputError(f"{name}: the file has a header but no data lines")
-    rows, broken = _split(name, numbers, lines)
     width = len(header)
-    counts = np.fromiter(map(len, rows), dtype=int, count=len(rows))
-    for row in np.flatnonzero(counts > width):          # empty trailing fields
-        if not any(field.strip() for field in rows[row][width:]):
-            rows[row] = rows[row][:width]
-            counts[row] = width
+    column, counts, broken = _split(name, numbers, lines, width)
     faults = []                                         # (row, rank on the line, raise it)
     wrong = np.flatnonzero(counts != width)
     if wrong.size:
@@ -302,11 +319,11 @@ def read_table(path, required, optional=(), numeric=()):
         faults.append((row, 1, lambda: _raise(InputError(message))))
     if broken is not None:
         faults.append((broken[0], 0, lambda: _raise(broken[1])))
-    good = min((f[0] for f in faults), default=len(rows))     # the lines before any fault
+    good = min((f[0] for f in faults), default=len(lines))    # the lines before any fault
     columns = [c for c in (*required, *optional) if c in known]
     data = {}
     for rank, c in enumerate(columns, start=2):
-        texts = [fields[known[c]].strip() for fields in rows[:good]]
+        texts = list(map(str.strip, column(known[c], good)))
         if c in numeric:
             data[c], bad = _parse_floats(texts)
             if bad is not None:
@@ -315,7 +332,7 @@ def read_table(path, required, optional=(), numeric=()):
         else:
             data[c] = texts
     _first(*faults)
-    frame = pd.DataFrame(data, columns=columns, index=pd.RangeIndex(len(rows)))
+    frame = pd.DataFrame(data, columns=columns, index=pd.RangeIndex(len(lines)))
     return Table(name, frame, np.array(numbers), header_line)
 
 
