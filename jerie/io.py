@@ -106,7 +106,7 @@ def _read_bytes(path):
         name, stream, close = STDIN_NAME, sys.stdin.buffer, False
     else:
         if os.path.isdir(path):
-            raise InputError(f"{name}: is a directory, not a CSV file")
+            raise InputError(f"{name}: is a folder, not a CSV file")
         try:
             stream, close = open(path, "rb"), True
         except OSError as error:

@@ -44,9 +44,9 @@ def test_empty_file_name_of_the_strip(capsys, files):
 def test_directory(capsys, tmp_path, files):
     photos, _, _, _ = files
     assert bad(capsys, "pair", tmp_path, "--focal", 152) == (
-        f"jerie: {tmp_path}: is a directory, not a CSV file")
+        f"jerie: {tmp_path}: is a folder, not a CSV file")
     assert bad(capsys, "strip", photos, "--focal", 152, "--control", tmp_path) == (
-        f"jerie: {tmp_path}: is a directory, not a CSV file")
+        f"jerie: {tmp_path}: is a folder, not a CSV file")
 
 
 # --- standard input -----------------------------------------------------------------------
