@@ -120,7 +120,8 @@ def main(argv=None):
     """Run the command line ``argv`` (default: sys.argv[1:]); returns the exit status.
 
     0 done, 1 an internal error (a bug: please report it), 2 bad input or options (one
-    line on stderr, nothing on stdout), 3 an approximation that did not converge.
+    line on stderr, nothing on stdout; also a run too large for the machine's memory), 3
+    an approximation that did not converge.
     """
     previous = _console()
     try:
@@ -151,6 +152,10 @@ def _main(argv):
         except KeyboardInterrupt:
             print("jerie: interrupted", file=sys.stderr)
             return 130
+        except MemoryError as error:                    # a run too large for the machine
+            print(f"jerie: not enough memory for this run ({error or 'MemoryError'}); use "
+                  f"fewer --trials or a smaller file", file=sys.stderr)
+            return 2
         except Exception as error:                      # a bug: one line, not a traceback
             if os.environ.get("JERIE_TRACEBACK"):
                 traceback.print_exc()

@@ -249,3 +249,18 @@ def test_message_with_a_name_the_console_cannot_show(tmp_path):
 def test_plain_spelling(text, expected):
     assert text.encode("ascii", "jerie-plain").decode("ascii") == expected
     assert plain is not None
+
+
+def test_a_run_too_large_for_the_memory_is_one_line(capsys):
+    import resource
+
+    def limit():                    # whatever the machine's overcommit, the allocation fails
+        resource.setrlimit(resource.RLIMIT_AS, (3 << 30, 3 << 30))
+
+    done = subprocess.run([sys.executable, "-m", "jerie", "study", "convergence", "--trials",
+                           "1000000000000", "--no-progress"], capture_output=True, text=True,
+                          timeout=120, preexec_fn=limit)
+    assert (done.returncode, done.stdout) == (2, "")
+    assert done.stderr.startswith("jerie: not enough memory for this run (Unable to allocate ")
+    assert done.stderr.endswith("; use fewer --trials or a smaller file\n")
+    assert len(done.stderr.splitlines()) == 1
