@@ -103,6 +103,8 @@ def _read_bytes(path):
         raise InputError("the file name is empty ('') (give a CSV file, or - for standard "
                          "input)")
     if name == STDIN:
+        if sys.stdin is None:
+            raise InputError(f"{STDIN_NAME}: there is no standard input to read")
         name, stream, close = STDIN_NAME, sys.stdin.buffer, False
     else:
         if os.path.isdir(path):

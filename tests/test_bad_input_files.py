@@ -217,3 +217,16 @@ def test_two_hundred_thousand_lines_are_read(tmp_path):
     assert len(data.points) == n and data.lines[-1] == n + 1
     np.testing.assert_array_equal(data.x, [float(f"{a:.3f}") for a in x])
     np.testing.assert_array_equal(data.y_star, [float(f"{b + 0.5:.3f}") for b in y])
+
+
+def test_standard_input_empty_or_closed():
+    empty = subprocess.run([sys.executable, "-m", "jerie", "pair", "-", "--focal", "152"],
+                           stdin=subprocess.DEVNULL, capture_output=True, text=True)
+    assert (empty.returncode, empty.stdout) == (2, "")
+    assert empty.stderr == ("jerie: <stdin>: the file is empty (expected a header line: "
+                            "point,x_left,y_left,x_right,y_right)\n")
+    closed = subprocess.run([sys.executable, "-m", "jerie", "pair", "-", "--focal", "152"],
+                            stdin=subprocess.DEVNULL, capture_output=True, text=True,
+                            preexec_fn=lambda: os.close(0))
+    assert (closed.returncode, closed.stdout) == (2, "")
+    assert closed.stderr == "jerie: <stdin>: there is no standard input to read\n"

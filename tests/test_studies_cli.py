@@ -42,3 +42,21 @@ def test_bad_arguments(jerie_cli):
     assert jerie_cli("study", "nonsense").returncode == 2
     done = jerie_cli("study", "weighting", "--trials", "1")
     assert done.returncode == 2 and done.stderr.startswith("jerie: ")
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--seed", "-1"], "--seed -1: must be 0 or more"),
+    (["--seed", "0.5"], "--seed 0.5: must be a whole number, 0 or more"),
+    (["--trials", "ten"], "--trials ten: must be a whole number, at least 2"),
+])
+def test_bad_seed_or_trials_is_one_line(jerie_cli, args, message):
+    done = jerie_cli("study", "convergence", *args)
+    assert (done.returncode, done.stdout) == (2, "")
+    assert done.stderr == f"jerie: {message}\n"
+
+
+def test_unknown_option_of_a_study(jerie_cli):
+    done = jerie_cli("study", "weighting", "--sead", "1")
+    assert (done.returncode, done.stdout) == (2, "")
+    assert done.stderr == ("jerie: study: unrecognized arguments: --sead 1 (see jerie study "
+                           "--help)\n")
