@@ -8,7 +8,6 @@ per field: slow (some 16,000 lines a second) but plain to read.
 from __future__ import annotations
 
 import csv
-import difflib
 import math
 import warnings
 from pathlib import Path
@@ -17,19 +16,15 @@ import numpy as np
 import pandas as pd
 
 from jerie.errors import InputError, JerieWarning
-from jerie.io import (NEEDED, PAIR_COLUMNS, PAIR_COORDINATES, PairInput, Table,
-                      check_millimetres)
+from jerie.io import (NEEDED, PAIR_COLUMNS, PAIR_COORDINATES, PairInput, Table, _closest,
+                      _number, check_millimetres)
 
 CONTROL_COLUMNS = ("point", "X", "Y", "Z")
 PHOTOS_COLUMNS = ("photo", "point", "x", "y")
 
 
 def _text_lines(name, raw):
-    """The lines of a file's bytes, as (line number, text), blank and comment lines out.
-
-    UTF-8 (with or without a byte-order mark), or UTF-16 with its byte-order mark (what
-    some spreadsheets save as "Unicode text").
-    """
+    """The lines of a file's bytes, as (line number, text), blank and comment lines out."""
     encoding = "utf-16" if raw[:2] in (b"\xff\xfe", b"\xfe\xff") else "utf-8-sig"
     if encoding == "utf-8-sig" and b"\x00" in raw:
         raise InputError(f"{name}: the file is not a CSV text file (it holds NUL bytes)")
@@ -57,36 +52,7 @@ def _fields(name, line_no, line):
 
 
 def read_table(path, required, optional=(), numeric=()):
-    """Read a CSV file with the ``required`` columns (and ``optional`` ones).
-
-    Parameters
-    ----------
-    path : str or path-like
-        The file; its name as given appears in the messages.
-    required : sequence of str
-        Columns that must be in the header (any order).
-    optional : sequence of str
-        Columns that may be there.
-    numeric : sequence of str
-        Columns (of the two above) that must hold finite numbers on every line.
-
-    Returns
-    -------
-    Table
-        Numeric columns as floats, the others as stripped strings.
-
-    Raises
-    ------
-    InputError
-        The file cannot be read, is not UTF-8 text, is empty or has a header only; a
-        required column is missing or a column is named twice; a line has more fields than
-        the header; a numeric value is not a number, NaN or infinite.
-
-    Warns
-    -----
-    JerieWarning
-        Unknown columns: they are ignored.
-    """
+    """Read a CSV file with the ``required`` columns (and ``optional`` ones)."""
     name = str(path)
     try:
         raw = Path(path).read_bytes()
@@ -147,56 +113,8 @@ def _check_header(name, line, header, required, optional):
                       f"{','.join((*required, *optional))})", JerieWarning, stacklevel=3)
 
 
-def _number(text, where, column):
-    """A finite float from a field, or the InputError that names the line and column."""
-    try:
-        value = float(text)
-    except ValueError:
-        what = "empty" if text == "" else f"not a number: {text!r}"
-        hint = " (use a decimal point, not a comma)" if "," in text else ""
-        raise InputError(f"{where}: column {column!r} is {what}{hint}") from None
-    if not math.isfinite(value):
-        raise InputError(f"{where}: column {column!r} is {text} (a finite number is needed)")
-    return value
-
-
-def _closest(word, candidates):
-    """A header entry that looks like a misspelling of ``word`` (or None)."""
-    lowered = {c.lower(): c for c in candidates}
-    if word.lower() in lowered:
-        return lowered[word.lower()]
-    match = difflib.get_close_matches(word, candidates, n=1, cutoff=0.6)
-    return match[0] if match else None
-
-
 def read_pair(path, method=None) -> PairInput:
-    """Read a ``jerie pair`` file: ``point,x_left,y_left,x_right,y_right[,gruber]``.
-
-    The left picture is the one already oriented (its corrected coordinates x, y), the
-    right picture the new one (its measured x*, y*), both in mm; ``gruber`` (1-6,
-    optional) gives the roles of the six points of section 4.
-
-    Parameters
-    ----------
-    path : str or path-like
-    method : {None, "general", "flat", "mountain"}
-        With a method, the file must have as many points as it needs (five for general,
-        six for flat and mountain), and for the general method an incomplete ``gruber``
-        column is ignored. None (or flat, mountain): a ``gruber`` column in use must give
-        all six roles.
-
-    Returns
-    -------
-    PairInput
-
-    Raises
-    ------
-    InputError
-        Everything :func:`read_table` raises; a point without a name or given twice; a
-        point measured on one picture only; coordinates that are not millimetres
-        (:func:`check_millimetres`); too few points for the method; a ``gruber`` value
-        other than 1-6, a role given twice, or missing.
-    """
+    """Read a ``jerie pair`` file: ``point,x_left,y_left,x_right,y_right[,gruber]``."""
     table = read_table(path, PAIR_COLUMNS, optional=("gruber",))
     frame = table.frame
     points = frame["point"].tolist()
@@ -280,22 +198,7 @@ def _names(table, column, what):
 
 
 def read_photos(path) -> Table:
-    """Read a ``jerie strip`` PHOTOS file: ``photo,point,x,y``, picture coordinates in mm.
-
-    Every point measured on every photograph, a line each; the strip order is the order in
-    which photographs first appear in the file.
-
-    Returns
-    -------
-    Table
-        Columns photo, point (strings), x, y (floats).
-
-    Raises
-    ------
-    InputError
-        Everything :func:`read_table` raises; a photograph or point without a name; a
-        point measured twice on one photograph; coordinates that are not millimetres.
-    """
+    """Read a ``jerie strip`` PHOTOS file: ``photo,point,x,y``, picture coordinates in mm."""
     table = read_table(path, PHOTOS_COLUMNS, numeric=("x", "y"))
     photos = _names(table, "photo", "photograph")
     points = _names(table, "point", "point")
@@ -310,21 +213,7 @@ def read_photos(path) -> Table:
 
 
 def read_control(path) -> Table:
-    """Read a ``jerie strip`` CONTROL file: ``point,X,Y,Z``, ground coordinates in metres.
-
-    X, Y horizontal (any orthogonal system, e.g. easting and northing), Z the height
-    (upward).
-
-    Returns
-    -------
-    Table
-        Columns point (string), X, Y, Z (floats).
-
-    Raises
-    ------
-    InputError
-        Everything :func:`read_table` raises; a control point without a name or given twice.
-    """
+    """Read a ``jerie strip`` CONTROL file: ``point,X,Y,Z``, ground coordinates in metres."""
     table = read_table(path, CONTROL_COLUMNS, numeric=("X", "Y", "Z"))
     seen = {}
     for row, point in enumerate(_names(table, "point", "control point")):
