@@ -9,7 +9,13 @@ which must not depend on the file's length: the reader looks at a bounded first 
 
 Target on the 2-core project machine: 200,000 pair lines read in under 2 s.
 
-    .venv/bin/python benchmarks/io.py [--sizes 1000 10000 200000]
+    .venv/bin/python benchmarks/io.py [--sizes 1000 10000 200000] [--no-refusals]
+
+The readers before vectorization (commit af769c6), for comparison (``--no-refusals``: they
+read ``/dev/zero`` without bound)::
+
+    mkdir -p /tmp/jerie-old && git archive af769c6 jerie | tar -x -C /tmp/jerie-old
+    PYTHONPATH=/tmp/jerie-old .venv/bin/python benchmarks/io.py --sizes 200000 --no-refusals
 """
 
 from __future__ import annotations
@@ -23,6 +29,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+import jerie
 from jerie.errors import InputError
 from jerie.io import read_pair, read_photos
 
@@ -76,8 +83,11 @@ def refusal_time(path):
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--sizes", type=int, nargs="+", default=SIZES)
+    parser.add_argument("--no-refusals", action="store_true",
+                        help="do not time the refusal of /dev/zero and of an endless line")
     args = parser.parse_args(argv)
     with tempfile.TemporaryDirectory() as folder:
+        print(f"jerie from {Path(jerie.__file__).parent}")
         print(f"{'reader':>11s} {'lines':>8s} {'time (s)':>9s} {'lines/s':>10s} "
               f"{'pandas (s)':>10s} {'ratio':>6s}")
         for name, make, reader in (("read_pair", pair_file, read_pair),
@@ -89,6 +99,8 @@ def main(argv=None):
                 peer = best_of(lambda: pd.read_csv(path))
                 print(f"{name:>11s} {n:8d} {ours:9.3f} {n / ours:10.0f} {peer:10.3f} "
                       f"{ours / peer:6.1f}")
+        if args.no_refusals:
+            return
         print()
         endless = Path(folder) / "one-line.csv"
         endless.write_bytes(b"point,x_left,y_left,x_right,y_right" + b"1" * 50_000_000)

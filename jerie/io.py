@@ -35,6 +35,7 @@ import re
 import sys
 import warnings
 from dataclasses import dataclass, field
+import operator
 from operator import itemgetter
 
 import numpy as np
@@ -65,12 +66,16 @@ class Table:
         The line number in the file (from 1) of every row of ``frame``.
     header_line : int
         The line number of the header.
+    texts : dict
+        The non-numeric columns as lists of their stripped strings (what ``frame`` holds),
+        for checks that go faster on Python strings than on pandas' string columns.
     """
 
     path: str
     frame: pd.DataFrame
     lines: np.ndarray
     header_line: int = 1
+    texts: dict = field(default_factory=dict)
 
     def where(self, row=None):
         """``FILE:LINE`` of a row (by position), or ``FILE`` when ``row`` is None."""
@@ -335,7 +340,8 @@ def read_table(path, required, optional=(), numeric=()):
             data[c] = texts
     _first(*faults)
     frame = pd.DataFrame(data, columns=columns, index=pd.RangeIndex(len(lines)))
-    return Table(name, frame, np.array(numbers), header_line)
+    texts = {c: data[c] for c in columns if c not in numeric}
+    return Table(name, frame, np.array(numbers), header_line, texts)
 
 
 def _check_header(name, line, header, required, optional):
@@ -520,7 +526,7 @@ def read_pair(path, method=None) -> PairInput:
                                           "{first})")
     _check_coordinates(table)
     check_millimetres(table, PAIR_COORDINATES)
-    points = frame["point"].tolist()
+    points = list(table.texts["point"])
     if method is not None and method in NEEDED and len(points) < NEEDED[method]:
         needs = ("at least five" if method == "general"
                  else "the six points of section 4")
@@ -574,9 +580,10 @@ def _check_coordinates(table):
     """The four coordinates of every point of a pair as floats (in place), or the first
     line at fault: no coordinates, one picture only (both of its coordinates empty), a
     value that is not a finite number."""
-    frame = table.frame
-    empty = {side: ((frame[f"x_{side}"] == "") & (frame[f"y_{side}"] == "")).to_numpy()
-             for side in ("left", "right")}
+    frame, texts = table.frame, table.texts
+    blank = {c: np.fromiter(map(operator.not_, texts[c]), dtype=bool, count=len(frame))
+             for c in PAIR_COORDINATES}
+    empty = {side: blank[f"x_{side}"] & blank[f"y_{side}"] for side in ("left", "right")}
 
     def nowhere(row):
         raise InputError(f"{table.where(row)}: point {frame['point'].iat[row]!r} has no "
@@ -595,18 +602,18 @@ def _check_coordinates(table):
              faults(_first_row(empty["right"]), 2, lambda r: one_picture(r, "right", "left"))]
     values = {}
     for rank, c in enumerate(PAIR_COORDINATES, start=3):
-        values[c], bad = _parse_floats(frame[c].tolist())
-        found.append(faults(bad, rank, lambda r, c=c: _number(frame[c].iat[r],
-                                                               table.where(r), c)))
+        values[c], bad = _parse_floats(texts[c])
+        found.append(faults(bad, rank, lambda r, c=c: _number(texts[c][r], table.where(r), c)))
     _first(*found)
     for c in PAIR_COORDINATES:
         frame[c] = values[c]
+        del texts[c]
 
 
 def _read_roles(table):
     """The ``gruber`` column: role (1-6) to row; a role twice or a bad value is an error
     (at the first line at fault)."""
-    texts = table.frame["gruber"].tolist()
+    texts = table.texts["gruber"]
     given = np.array([t != "" for t in texts], dtype=bool)
     numbers = np.full(len(texts), np.nan)
     for row in np.flatnonzero(given):

@@ -221,3 +221,4 @@ def read_control(path) -> Table:
             raise InputError(f"{table.where(row)}: control point {point!r} is given twice "
                              f"(first on line {table.lines[seen[point]]})")
         seen[point] = row
+    return table
