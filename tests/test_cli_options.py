@@ -15,7 +15,7 @@ import sys
 import numpy as np
 import pytest
 
-from jerie.cli import plain
+import jerie.cli  # noqa: F401  (registers the encoding error handler jerie-plain)
 from jerie.pair import orient_pair
 from jerie.synthetic import synthetic_pair
 
@@ -248,7 +248,6 @@ def test_message_with_a_name_the_console_cannot_show(tmp_path):
 ])
 def test_plain_spelling(text, expected):
     assert text.encode("ascii", "jerie-plain").decode("ascii") == expected
-    assert plain is not None
 
 
 def test_a_run_too_large_for_the_memory_is_one_line(capsys):

@@ -26,9 +26,9 @@ from ..io import STDIN, check_focal
 RESOLUTION_ULPS = 4
 """The smallest sensible tolerance of the y-parallaxes, in units of the last place (float64
 machine epsilon) of the longest ray (x, y, f) of the data: the successive approximation
-settles to within about one such unit (measured: every synthetic pair of the tests
-converges at 0.65 units, about half of them fail at 0.2), so a tolerance of four keeps a
-margin and a smaller one may never be met."""
+settles to within about one such unit (measured on 40 synthetic pairs by all three methods:
+all converge at 0.65 units, about half fail at 0.2), so four units keep a margin, and a
+smaller tolerance may never be met (tests/test_cli_options.py checks both sides)."""
 
 
 def _show(text):
