@@ -113,13 +113,16 @@ def test_misspelled_column(capsys, tmp_path, good):
     assert isinstance(same_message_from_api(path, line), InputError)
 
 
-def test_column_in_the_wrong_case_is_named(capsys, tmp_path, good):
-    _, _, lines = good
-    path = write(tmp_path, "a.csv", "\n".join([lines[0].replace("point", "Point")]
-                                              + lines[1:]) + "\n")
-    assert bad(capsys, "pair", path, "--focal", 152) == (
-        f"jerie: {path}:1: missing column 'point' (is 'Point' a misspelling?); the header "
-        f"must have point,x_left,y_left,x_right,y_right")
+def test_columns_in_another_case_are_accepted(capsys, tmp_path, good):
+    _, path, lines = good
+    upper = write(tmp_path, "a.csv", "\n".join([lines[0].replace("point", "Point")
+                                                 .replace("x_right", "X_RIGHT")]
+                                                + lines[1:]) + "\n")
+    same_numbers(read_pair(upper), read_pair(path))
+    status, out, err = jerie(capsys, "pair", upper, "--focal", 152, "--json")
+    assert (status, err) == (0, "")
+    assert json.loads(out) == json.loads(jerie(capsys, "pair", path, "--focal", 152,
+                                               "--json")[1])
 
 
 def test_missing_columns(capsys, tmp_path):
@@ -306,7 +309,7 @@ def test_fewer_points_than_the_method_needs(capsys, tmp_path, good, method, keep
     _, _, lines = good
     path = write(tmp_path, "few.csv", "\n".join(lines[:keep + 1]) + "\n")
     line = bad(capsys, "pair", path, "--focal", 152, "--method", method)
-    assert line == f"jerie: {path}: {keep} point(s); the {method} method needs {needs}"
+    assert line == f"jerie: {path}: {keep} points; the {method} method needs {needs}"
     same_message_from_api(path, line, method=method)
 
 
@@ -435,7 +438,7 @@ def test_bad_focal_length(capsys, good, focal, message):
 def test_focal_not_a_number(capsys, good):
     _, path, _ = good
     assert bad(capsys, "pair", path, "--focal", "152mm") == (
-        "jerie: pair: argument --focal: invalid float value: '152mm' (see --help)")
+        "jerie: --focal 152mm: the principal distance must be a number of mm")
 
 
 def test_orient_pair_refuses_a_non_positive_focal_length(good):

@@ -36,7 +36,7 @@ def sheet(capsys, path, *extra, status=2):
      "{path}:9: point '8' is measured on the right picture only (x_left, y_left are empty); "
      "every point of a pair must be measured on both pictures"),
     ("fewer than six points", lambda l: l[:6],
-     "{path}: 5 point(s); the mountain method needs the six points of section 4"),
+     "{path}: 5 points; the mountain method needs the six points of section 4"),
     ("gruber role repeated", lambda l: with_field(l, 8, "gruber", "1").splitlines(),
      "{path}:8: gruber role 1 is given twice (first on line 2)"),
     ("gruber role missing", lambda l: with_field(l, 7, "gruber", "").splitlines(),
@@ -106,13 +106,54 @@ def test_bad_focal_length(capsys, good, focal, message):
 
 
 def test_output_that_cannot_be_written(capsys, tmp_path, good):
+    # one rule for both outputs: the folder above must exist (a mistyped path is refused,
+    # not created), checked before any work
     _, path, _ = good
-    book = tmp_path / "no such folder" / "forms.xlsx"
+    missing = tmp_path / "no such folder"
+    book = missing / "forms.xlsx"
     assert sheet(capsys, path, "--xlsx", book) == (
-        f"jerie: {book}: cannot write the workbook (No such file or directory)")
+        f"jerie: --xlsx {book}: the folder {missing} does not exist (jerie creates no folders "
+        f"above an output: make it first)")
+    assert sheet(capsys, path, "--csv", missing / "forms") == (
+        f"jerie: --csv {missing / 'forms'}: the folder {missing} does not exist (jerie creates "
+        f"no folders above an output: make it first)")
+    assert not missing.exists()
     blocker = write(tmp_path, "a file", "")
     assert sheet(capsys, path, "--csv", blocker / "forms") == (
-        f"jerie: {blocker / 'forms'}: cannot write the forms (Not a directory)")
+        f"jerie: --csv {blocker / 'forms'}: {blocker} is a file, not a folder")
+    assert sheet(capsys, path, "--csv", blocker) == f"jerie: --csv {blocker}: is a file, not a folder"
+    assert sheet(capsys, path, "--xlsx", tmp_path) == (
+        f"jerie: --xlsx {tmp_path}: is a folder; give a file name (for example "
+        f"{tmp_path / 'forms.xlsx'})")
+    assert sheet(capsys, path, "--xlsx", "") == "jerie: --xlsx '': the file name is empty"
+
+
+def test_csv_folder_is_created_in_an_existing_folder(capsys, tmp_path, good):
+    _, path, _ = good
+    status, out, err = jerie(capsys, "sheet", path, "--focal", 152, "--csv", tmp_path / "forms",
+                             "--xlsx", tmp_path / "forms.xlsx")
+    assert (status, err) == (0, "")
+    assert list((tmp_path / "forms").glob("*.csv"))
+    assert (tmp_path / "forms.xlsx").stat().st_size > 0
+
+
+@pytest.mark.parametrize("desk", [[], ["--desk"]])
+def test_too_many_points_for_the_forms_is_a_warning(capsys, tmp_path, desk):
+    from jerie.synthetic import synthetic_pair
+
+    path = tmp_path / "large.csv"
+    synthetic_pair(seed=3, relief=0.2, extra_points=95).write_csv(path, decimals=6)
+    status, out, err = jerie(capsys, "sheet", path, "--focal", 152, *desk)
+    assert status == 0 and out
+    assert err == (f"jerie: warning: {path}: 101 points; the printed forms of a hand "
+                   f"computation run to over 1,111 lines (--csv DIR, --xlsx OUT.xlsx or "
+                   f"--json write them to files; jerie pair orients large files)\n")
+    status, out, err = jerie(capsys, "sheet", path, "--focal", 152, *desk, "--json")
+    assert (status, err) == (0, "") and out
+    hundred = tmp_path / "hundred.csv"
+    synthetic_pair(seed=3, relief=0.2, extra_points=94).write_csv(hundred, decimals=6)
+    status, out, err = jerie(capsys, "sheet", hundred, "--focal", 152, *desk)
+    assert (status, err) == (0, "") and out
 
 
 def test_no_convergence_gives_the_last_parallaxes(capsys, tmp_path):

@@ -9,14 +9,15 @@ import warnings
 import numpy as np
 
 from ..blunders import Blunder
-from ..errors import GeometryError, InputError, JerieWarning, NotConverged
-from ..io import check_focal, read_pair
+from ..errors import GeometryError, JerieWarning, NotConverged
+from ..io import read_pair
 from ..pair import DIVERGED_MM, orient_pair, pair_failure
 from ..parallax import ELEMENTS, Elements
 from ..points import assign_roles
 from ..rotation import to_wolf
 from ..settings import ALPHA, METHODS, Settings
 from ..wording import plural
+from . import options
 
 CONVENTIONS = ("jerie", "wolf")
 
@@ -33,9 +34,10 @@ def add_parser(sub):
             "assigned by nearest ideal position)."),
         epilog="Exit status: 0 converged, 2 bad input, 3 no convergence (or remaining "
                "y-parallaxes above --max-parallax).")
-    p.add_argument("file", metavar="FILE.csv", help="the pair's picture coordinates (mm)")
+    p.add_argument("file", metavar="FILE.csv", type=options.input_file,
+                   help="the pair's picture coordinates (mm; - reads standard input)")
     add_orientation_options(p)
-    p.add_argument("--bx", type=float, metavar="BX",
+    p.add_argument("--bx", type=options.base_component, metavar="BX",
                    help="base component bx (any unit): also print by and bz in that unit")
     p.add_argument("--convention", choices=CONVENTIONS, default="jerie",
                    help="convention of the printed elements: Jerie's, or Wolf & DeWitt's "
@@ -48,61 +50,34 @@ def add_parser(sub):
 def add_orientation_options(parser, what="the pair"):
     """The options of pair and strip: --focal, --method, --tolerance, --max-iterations, the
     tests of the result (--sigma, --alpha, --max-parallax, --accept-blunders)."""
-    parser.add_argument("--focal", type=float, required=True, metavar="F",
+    parser.add_argument("--focal", type=options.focal, required=True, metavar="F",
                         help="principal distance f in mm")
     parser.add_argument("--method", choices=METHODS, default="general",
                         help="approximate elements by flat terrain (15), mountainous terrain "
                              "(18), or least squares of (14) over all points (default: general)")
-    parser.add_argument("--tolerance", type=float, default=1e-4, metavar="MM",
+    parser.add_argument("--tolerance", type=options.tolerance, default=1e-4, metavar="MM",
                         help=f"stop the approximation of {what} when no y-parallax changes by "
                              f"more than this (mm; default 0.0001)")
-    parser.add_argument("--max-iterations", type=int, default=50, metavar="N",
+    parser.add_argument("--max-iterations", type=options.max_iterations, default=50,
+                        metavar="N",
                         help=f"give up on {what} after N approximations (default 50)")
     parser.add_argument(
-        "--sigma", type=float, default=None, metavar="MM",
+        "--sigma", type=options.sigma, default=None, metavar="MM",
         help="the a-priori standard deviation of a y-parallax (mm): the residuals are tested "
              "against it (Baarda's w); default: against their own sigma0 (Student's t, "
              "Pope's tau test), which needs two redundant readings")
     parser.add_argument(
-        "--alpha", type=float, default=ALPHA, metavar="P",
+        "--alpha", type=options.alpha, default=ALPHA, metavar="P",
         help=f"the false-alarm probability of a blunder test, for all points together "
              f"(default {ALPHA:g})")
     parser.add_argument(
-        "--max-parallax", type=float, default=None, metavar="MM",
+        "--max-parallax", type=options.max_parallax, default=None, metavar="MM",
         help="an absolute limit of the remaining y-parallaxes (section 12's required "
              "tolerance): a larger one is refused, exit status 3 (mm; default: none)")
     parser.add_argument(
         "--accept-blunders", action="store_true",
         help="print the result of a failed blunder test with a warning (exit status 0) "
              "instead of refusing it (exit status 3)")
-
-
-def _positive(value, option, unit="mm"):
-    if value is not None and not (math.isfinite(value) and value > 0):
-        raise InputError(f"{option} {value:g}: must be a positive number of {unit}")
-
-
-def check_options(args):
-    """The numeric options shared by pair and strip: --focal, --tolerance, --max-iterations,
-    --sigma, --alpha, --max-parallax (and the strip's --sigma-height, --sigma-distance).
-
-    Raises
-    ------
-    InputError
-        ``--focal F: ...`` (:func:`jerie.io.check_focal`), a tolerance, sigma or limit that
-        is not a positive number, fewer than one iteration, alpha not between 0 and 0.5.
-    """
-    check_focal(args.focal)
-    _positive(args.tolerance, "--tolerance")
-    if args.max_iterations < 1:
-        raise InputError(f"--max-iterations {args.max_iterations}: must be at least 1")
-    _positive(args.max_parallax, "--max-parallax")
-    _positive(args.sigma, "--sigma")
-    for name in ("sigma_height", "sigma_distance"):
-        _positive(getattr(args, name, None), "--" + name.replace("_", "-"), "m")
-    if not (0 < args.alpha < 0.5):
-        raise InputError(f"--alpha {args.alpha:g}: the false-alarm probability must lie "
-                         f"between 0 and 0.5")
 
 
 def settings_of(args) -> Settings:
@@ -126,14 +101,11 @@ def orient_file(args):
     Raises
     ------
     InputError, GeometryError
-        Bad options, a bad file (:func:`jerie.io.read_pair`), degenerate geometry (the
-        message starts with the file name).
+        A bad file (:func:`jerie.io.read_pair`), a tolerance finer than float64 resolves
+        for it, degenerate geometry (the message starts with the file name).
     """
-    check_options(args)
-    if args.bx is not None and not (math.isfinite(args.bx) and args.bx != 0):
-        raise InputError(f"--bx {args.bx:g}: the base component must be a finite number, "
-                         f"not zero")
     data = read_pair(args.file, method=args.method)
+    options.check_resolution(data.path, args, data.x, data.y, data.x_star, data.y_star)
     roles = None
     try:
         if args.method != "general":

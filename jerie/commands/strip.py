@@ -13,8 +13,8 @@ from ..pair import PairResult
 from ..settings import LEVELLINGS
 from ..strip import form_strip
 from ..wording import plural
-from .pair import (CONVENTIONS, add_orientation_options, check_options, history_records,
-                   settings_of)
+from . import options
+from .pair import CONVENTIONS, add_orientation_options, history_records, settings_of
 
 
 def add_parser(sub):
@@ -33,18 +33,19 @@ def add_parser(sub):
             "points of the first model are used."),
         epilog="Exit status: 0 done, 2 bad input or weak geometry, 3 a model did not "
                "converge, or a blunder (in a model's readings, or in the control).")
-    p.add_argument("file", metavar="PHOTOS.csv", help="picture coordinates (mm) of every point "
-                   "on every photograph")
+    p.add_argument("file", metavar="PHOTOS.csv", type=options.input_file,
+                   help="picture coordinates (mm) of every point on every photograph (- reads "
+                        "standard input)")
     add_orientation_options(p, what="a model")
-    p.add_argument("--control", required=True, metavar="CONTROL.csv",
+    p.add_argument("--control", required=True, metavar="CONTROL.csv", type=options.input_file,
                    help="ground coordinates of control points: point,X,Y,Z (m, Z the height)")
     p.add_argument("--levelling", choices=LEVELLINGS, default="exact",
                    help="apply the model rotation Phi, Omega exactly (default) or once to "
                         "first order as (21) prints it")
-    p.add_argument("--sigma-height", type=float, default=None, metavar="M",
+    p.add_argument("--sigma-height", type=options.sigma_height, default=None, metavar="M",
                    help="the a-priori standard deviation of a control height (m) for the "
                         "blunder test of the heights (default: their sigma0)")
-    p.add_argument("--sigma-distance", type=float, default=None, metavar="M",
+    p.add_argument("--sigma-distance", type=options.sigma_distance, default=None, metavar="M",
                    help="the a-priori standard deviation of a control distance (m) for the "
                         "blunder test of the positions (default: their sigma0)")
     p.add_argument("--convention", choices=CONVENTIONS, default="jerie",
@@ -71,8 +72,8 @@ def form_file(args):
         A model did not converge (its photographs in ``model``, its PairResult in
         ``result``).
     """
-    check_options(args)
     photos = read_photos(args.file)
+    options.check_resolution(photos.path, args, photos.frame["x"], photos.frame["y"])
     control = read_control(args.control)
     strip = form_strip(photos.frame, args.focal, control.frame, source=photos.path,
                        control_source=control.path, settings=settings_of(args))
