@@ -68,7 +68,8 @@ CITATION_KEYS = {"jerie1958", "wolf2014", "hallert1960", "schroeder", "gracie196
                  "bachmann1946", "baarda1968", "hartley2004", "opencv"}
 #: calls that draw a figure of classroom.figures
 FIGURE_CALLS = re.compile(r"\b(figure_1|parallax_patterns|three_photographs|neglected_terms|"
-                          r"strip_plan_profile|study_figure)\(|\bconvergence\(results")
+                          r"strip_plan_profile|study_figure|convergence_figure|patterns_figure|field_figure)\(|"
+                          r"\bconvergence\(results")
 #: calls that only display (tables, forms, text, glued numbers)
 PLUMBING_CALLS = re.compile(r"\b(show_table|show_form|show_text|glue)\(")
 OUT_OF_PRINT = {"remove-input", "remove-cell"}
