@@ -1,0 +1,207 @@
+"""What the course book needs beyond Sphinx, myst-nb and sphinxcontrib-bibtex.
+
+* ``errata-table``: the errata table, built from :func:`derivations.errata.records` (every
+  printed formula derived afresh when the page is built); nothing typed by hand.
+* In print there is no toggle: code cells tagged ``hide-input`` / ``hide-output`` /
+  ``hide-cell`` print no code / no output / nothing (myst-nb hides them only in HTML).
+* The site's math: sphinx.ext.imgmath makes SVG with LaTeX and dvisvgm, one LaTeX run per
+  formula (some 0.4 s each); they are made here in one run for the whole book first, under
+  the names imgmath gives them, and imgmath finds them made.
+* A notebook's handout (its own PDF) ends with the works it cites: the citations link to
+  the book's references page, which is not part of that PDF, so the entries are copied in.
+"""
+
+from __future__ import annotations
+
+import copy
+import re
+import shutil
+import subprocess
+import tempfile
+from collections import Counter
+from hashlib import sha1
+from pathlib import Path
+
+from docutils import nodes
+from sphinx import addnodes
+from sphinx.builders.latex.nodes import thebibliography
+from sphinx.transforms.post_transforms import SphinxPostTransform
+from sphinx.util import logging
+from sphinx.util.docutils import SphinxDirective
+
+logger = logging.getLogger(__name__)
+
+REFERENCES = "references"
+HIDDEN_IN_PRINT = {"all": ("cell_code_source", "cell_code_output"),
+                   "input+output": ("cell_code_source", "cell_code_output"),
+                   "input": ("cell_code_source",), "output": ("cell_code_output",)}
+_PART = re.compile(r"([A-Za-z]+)_?(\d+)")
+_GREEK = {"omega", "phi", "kappa", "Omega", "Phi"}
+
+
+def _math_or_text(text: str) -> nodes.Node:
+    """A formula's part name ("x", "v_4", "omega_1") as math; longer names as text."""
+    m = _PART.fullmatch(text)
+    if m or text in _GREEK or re.fullmatch(r"[A-Za-z]", text):
+        name, sub = m.groups() if m else (text, "")
+        tex = ("\\" + name if name in _GREEK else name) + (f"_{{{sub}}}" if sub else "")
+        return nodes.math(tex, tex)
+    return nodes.Text(text)
+
+
+def _table(heads, rows, widths) -> nodes.table:
+    table = nodes.table(classes=["jerie-errata"])
+    group = nodes.tgroup(cols=len(heads))
+    table += group
+    group += [nodes.colspec(colwidth=w) for w in widths]
+    head, body = nodes.thead(), nodes.tbody()
+    group += [head, body]
+    for parent, cells in [(head, heads)] + [(body, r) for r in rows]:
+        row = nodes.row()
+        for cell in cells:
+            row += nodes.entry("", nodes.paragraph("", "", *(
+                cell if isinstance(cell, list) else [cell if isinstance(cell, nodes.Node)
+                                                     else nodes.Text(str(cell))])))
+        parent += row
+    return table
+
+
+class ErrataTable(SphinxDirective):
+    """The verdict on every printed formula, derived when the book is built."""
+
+    def run(self):
+        from derivations.errata import VERDICTS, records
+
+        recs = records()
+        counts = Counter(r["verdict"] for r in recs)
+        held = sum(r["holds"] for r in recs)
+        summary = nodes.paragraph("", (
+            f"{len(recs)} printed formulas: "
+            + ", ".join(f"{counts[v]} {v}" for v in VERDICTS)
+            + f". Every one was derived again when this page was built; the derivation "
+            f"confirms the verdict for {held} of the {len(recs)}."))
+        rows = [[r["equation"], _math_or_text(r["part"]), r["verdict"]
+                 + ("" if r["holds"] else " (not confirmed)"), r["checked"], r["reason"]]
+                for r in recs]
+        main = _table(["Eq.", "Part", "Verdict", "What is checked", "Reason"], rows,
+                      [6, 7, 12, 35, 40])
+        wrong = [r for r in recs if r["verdict"] == "misprint"]
+        misprints = _table(
+            ["Eq.", "Part", "As printed", "Derived"],
+            [[r["equation"], _math_or_text(r["part"]), nodes.math(r["printed"], r["printed"]),
+              nodes.math(r["derived"], r["derived"])] for r in wrong], [6, 7, 43, 44])
+        lead = nodes.paragraph("", f"The {len(wrong)} misprints, as printed and as derived:")
+        return [summary, main, lead, misprints]
+
+
+class HideInPrint(SphinxPostTransform):
+    """LaTeX: drop the parts of a code cell that HTML shows behind a toggle."""
+
+    default_priority = 199
+    formats = ("latex",)
+
+    def run(self, **kwargs):
+        for cell in list(self.document.findall(nodes.container)):
+            gone = HIDDEN_IN_PRINT.get(cell.get("hide_mode") or "", ())
+            if cell.get("nb_element") != "cell_code" or not gone:
+                continue
+            for part in [c for c in cell.children if c.get("nb_element") in gone]:
+                cell.remove(part)
+            if not cell.children:
+                cell.parent.remove(cell)
+
+
+def add_cited_works(app, doctree, docname):
+    """A notebook's own PDF: append the entries of the works it cites (LaTeX builder).
+
+    The whole book: its references page is the bibliography LaTeX prints at the end, so
+    the page's own (now empty) chapter goes."""
+    if app.builder.name != "latex" or docname == REFERENCES:
+        return
+    if docname == app.config.root_doc:
+        for part in list(doctree.findall(addnodes.start_of_file)):
+            if part.get("docname") == REFERENCES:
+                part.parent.remove(part)
+        return
+    text = "".join(n.astext() for n in doctree.findall(nodes.raw) if "latex" in n["format"])
+    cited = set(re.findall(r"\\hyperlink\{cite\." + REFERENCES + r":([^}]+)\}", text))
+    if not cited:
+        return
+    refs = app.env.get_and_resolve_doctree(REFERENCES, app.builder)
+    entries = [copy.deepcopy(c) for c in refs.findall(nodes.citation) if c["ids"][0] in cited]
+    for c in entries:
+        c["docname"] = REFERENCES
+    if entries:
+        doctree += thebibliography("", *entries)
+
+
+def _not_shown_in_html(node) -> bool:
+    """A text/latex output (a table's LaTeX form) beside a form HTML prefers to it."""
+    mime = node.parent
+    while mime is not None and "mime_type" not in mime:
+        mime = mime.parent
+    if mime is None or mime["mime_type"] != "text/latex":
+        return False
+    others = {c.get("mime_type") for c in mime.parent.children} - {"text/latex", "text/plain"}
+    return bool(others)
+
+
+def prerender_math(app, builder):
+    """Every formula of the site as SVG in one LaTeX and one dvisvgm run (imgmath's names)."""
+    if getattr(builder, "math_renderer_name", None) != "imgmath":
+        return
+    from sphinx.ext import imgmath
+
+    cfg, outdir = app.config, builder.outdir / builder.imagedir / "math"
+    todo: dict[str, str] = {}
+    for docname in sorted(builder.env.found_docs):
+        for node in builder.env.get_doctree(docname).findall(
+                lambda n: isinstance(n, (nodes.math, nodes.math_block))):
+            if _not_shown_in_html(node):
+                continue
+            if isinstance(node, nodes.math):
+                math = "$" + node.astext() + "$"
+            elif node.get("no-wrap", node.get("nowrap", False)):
+                math = node.astext()
+            else:
+                math = imgmath.wrap_displaymath(node.astext(), None, False)
+            latex = imgmath.generate_latex_macro("svg", math, cfg, builder.confdir)
+            name = sha1(latex.encode(), usedforsecurity=False).hexdigest() + ".svg"
+            if not (outdir / name).exists():
+                todo[name] = latex
+    if not todo or cfg.imgmath_image_format != "svg" or not cfg.imgmath_use_preview:
+        return
+    begin, end = r"\begin{document}", r"\end{document}"
+    first = next(iter(todo.values()))
+    head, tail = first[:first.index(begin) + len(begin)], first[first.index(end):]
+    body = "".join(t[t.index(begin) + len(begin):t.index(end)] for t in todo.values())
+    with tempfile.TemporaryDirectory() as tmp:
+        Path(tmp, "math.tex").write_text(head + body + tail, encoding="utf-8")
+        run = subprocess.run([cfg.imgmath_latex, "--interaction=nonstopmode",
+                              *cfg.imgmath_latex_args, "math.tex"], cwd=tmp,
+                             capture_output=True)
+        if run.returncode:  # imgmath renders them one by one and names the bad formula
+            logger.info("jerie: the formulas did not make one LaTeX run; one by one")
+            return
+        svg = subprocess.run([cfg.imgmath_dvisvgm, "-p1-", "-o", "m-%p.svg",
+                              *cfg.imgmath_dvisvgm_args, "math.dvi"], cwd=tmp,
+                             capture_output=True, text=True)
+        depths = re.findall(r"depth=(-?[0-9.]+)pt", svg.stderr)
+        made = sorted(Path(tmp).glob("m-*.svg"), key=lambda p: int(p.stem[2:]))
+        if svg.returncode or len(depths) != len(todo) or len(made) != len(todo):
+            logger.info("jerie: dvisvgm made %d of %d formulas; one by one", len(made),
+                        len(todo))
+            return
+        outdir.mkdir(parents=True, exist_ok=True)
+        for name, path, depth in zip(todo, made, depths):
+            shutil.move(path, outdir / name)
+            imgmath.write_svg_depth(outdir / name, round(float(depth) * 100 / 72.27))
+    logger.info("jerie: %d formulas made in one LaTeX run", len(todo))
+
+
+def setup(app):
+    app.add_directive("errata-table", ErrataTable)
+    app.add_post_transform(HideInPrint)
+    app.connect("doctree-resolved", add_cited_works)
+    app.connect("write-started", prerender_math)
+    return {"parallel_read_safe": True, "parallel_write_safe": True, "version": "1"}

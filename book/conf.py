@@ -1,0 +1,157 @@
+"""Sphinx configuration of the course book: the notebooks as one book, in HTML and PDF.
+
+``make handouts`` (tools/build_book.py) runs Sphinx twice on this folder with one doctree
+folder: the HTML builder first (myst-nb executes every notebook once, through jupyter-cache),
+then the LaTeX builder from the same doctrees, then latexmk on each .tex file.
+
+The pages are every ``notebooks/NN-name.ipynb`` (``book/notebooks`` is a link to the
+repository's ``notebooks/``, so the kernels run in ``notebooks/`` as in ``make lab``), the
+index, the errata table and the references. The LaTeX builder writes one document per
+notebook (``NN-name.tex``, Sphinx's ``howto`` class) and the whole book
+(``jerie-handouts.tex``, ``manual`` class).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import sys
+from pathlib import Path
+
+BOOK = Path(__file__).resolve().parent
+REPO = BOOK.parent
+sys.path.insert(0, str(BOOK / "_ext"))
+
+NOTEBOOK_GLOB = "[0-9][0-9]-*.ipynb"
+NOTEBOOKS = sorted((BOOK / "notebooks").glob(NOTEBOOK_GLOB))
+PAPER = "A Contribution to the Problem of Analytical Aerial Triangulation"
+
+project = "Analytical Aerial Triangulation by Dependent Pairs"
+author = "The jerie course book, after H. G. Jerie"
+copyright = "the jerie project"
+release = version = ""
+language = "en"
+
+extensions = ["myst_nb", "sphinx.ext.imgmath", "sphinxcontrib.bibtex", "jerie_book"]
+root_doc = "index"
+include_patterns = ["index.md", "errata.md", "references.md", f"notebooks/{NOTEBOOK_GLOB}"]
+exclude_patterns = ["**.ipynb_checkpoints"]
+templates_path = ["_templates"]
+
+# --- MyST and myst-nb --------------------------------------------------------------------
+myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist", "substitution"]
+myst_heading_anchors = 3
+myst_dmath_double_inline = True
+nb_execution_mode = "cache"  # execute once, keep the outputs in jupyter-cache
+nb_execution_cache_path = os.environ.get("JERIE_BOOK_CACHE",
+                                         str(REPO / "build" / "jupyter-cache"))
+nb_execution_timeout = 600
+nb_execution_raise_on_error = True  # a failing cell stops the build
+nb_execution_show_tb = True
+nb_execution_in_temp = False  # kernels run in notebooks/
+nb_merge_streams = True
+nb_ipywidgets_js = {}  # no require.js / widget-manager scripts from a CDN
+nb_render_markdown_format = "myst"
+# The HTML builder prefers text/html (tables) and PNG figures, the LaTeX builder the PDF
+# copy of a figure (vector) and text/latex (booktabs tables). These are myst-nb's defaults,
+# stated here so that they cannot change under us.
+nb_mime_priority_overrides = [
+    ("html", "text/html", 30), ("html", "image/svg+xml", 40), ("html", "image/png", 50),
+    ("html", "text/latex", 90), ("html", "text/plain", 100),
+    ("latex", "application/pdf", 10), ("latex", "image/png", 20), ("latex", "text/latex", 40),
+    ("latex", "text/html", None), ("latex", "text/plain", 60),
+]
+
+# --- numbering, references ---------------------------------------------------------------
+numfig = True
+numfig_format = {"figure": "Figure %s", "table": "Table %s", "code-block": "Listing %s",
+                 "section": "Section %s"}
+bibtex_bibfiles = ["references.bib"]
+bibtex_default_style = "plain"
+bibtex_reference_style = "author_year"
+# every notebook that cites ends with its own list (jerie_book adds it), and the book has
+# the whole list: the same entry twice, on purpose
+suppress_warnings = ["bibtex.duplicate_citation", "bibtex.duplicate_label"]
+
+# --- HTML: the course site, offline ------------------------------------------------------
+html_theme = "sphinx_book_theme"
+html_title = "Jerie: analytical aerial triangulation"
+html_static_path = ["_static"]
+html_css_files = ["jerie.css"]
+html_theme_options = {
+    "home_page_in_toc": True,
+    "show_navbar_depth": 1,
+    "use_download_button": False,
+    "use_fullscreen_button": False,
+    "use_repository_button": False,
+    "use_source_button": False,
+    "launch_buttons": {},
+    "navigation_with_keys": False,
+}
+html_last_updated_fmt = None
+html_copy_source = False
+html_show_sourcelink = False
+html_math_renderer = "imgmath"
+imgmath_image_format = "svg"  # math as SVG made here by LaTeX and dvisvgm: no MathJax
+imgmath_embed = False
+imgmath_use_preview = True
+imgmath_font_size = 13
+imgmath_latex_preamble = r"""\usepackage{amsmath,amssymb}\usepackage{newunicodechar}
+\newunicodechar{ω}{\omega}\newunicodechar{φ}{\varphi}\newunicodechar{κ}{\kappa}
+\newunicodechar{Ω}{\Omega}\newunicodechar{Φ}{\Phi}\newunicodechar{µ}{\mu}\newunicodechar{μ}{\mu}
+\newunicodechar{σ}{\sigma}\newunicodechar{Δ}{\Delta}\newunicodechar{δ}{\delta}
+\newunicodechar{′}{'}\newunicodechar{″}{''}\newunicodechar{°}{^\circ}\newunicodechar{−}{-}
+\newunicodechar{×}{\times}\newunicodechar{≈}{\approx}\newunicodechar{≤}{\le}\newunicodechar{≥}{\ge}"""
+
+# --- LaTeX: the PDF handouts -------------------------------------------------------------
+
+
+def notebook_title(path: Path) -> str:
+    """The first ``# heading`` of the notebook (the page and PDF title), as plain text."""
+    for cell in json.loads(path.read_text(encoding="utf-8"))["cells"]:
+        if cell["cell_type"] == "markdown":
+            m = re.search(r"^#[ \t]+(.+?)[ \t]*$", "".join(cell["source"]), re.M)
+            if m:
+                return re.sub(r"[*_`$]", "", m.group(1))
+    return path.stem
+
+
+latex_engine = "xelatex"
+latex_use_xindy = False
+latex_documents = [("index", "jerie-handouts.tex", project, author, "manual", False)] + [
+    (f"notebooks/{p.stem}", f"{p.stem}.tex", notebook_title(p), author, "howto", False)
+    for p in NOTEBOOKS
+]
+latex_table_style = ["booktabs"]
+latex_additional_files = ["_latex/jerie.sty"]
+latex_show_urls = "no"
+latex_show_pagerefs = False
+latex_domain_indices = False
+latex_elements = {
+    "papersize": "a4paper",
+    "pointsize": "11pt",
+    "fontpkg": r"""\setmainfont{CMU Serif}
+\setsansfont{CMU Sans Serif}
+\setmonofont{DejaVu Sans Mono}[Scale=MatchLowercase]""",
+    "fncychap": "",
+    "babel": r"\usepackage{polyglossia}\setmainlanguage{english}",
+    "passoptionstopackages": r"\PassOptionsToPackage{hyphens}{url}",
+    "preamble": r"\usepackage{jerie}" + "\n" + r"\newcommand\jeriepapertitle{%s}" % PAPER,
+    "maketitle": r"\jeriemaketitle",
+    "tableofcontents": r"\jerietableofcontents",
+    "makeindex": "",
+    "printindex": "",
+    "figure_align": "htbp",
+    "sphinxsetup": ",".join([
+        "hmargin={2.2cm,2.2cm}", "vmargin={2.3cm,2.3cm}",
+        "TitleColor={rgb}{0,0,0}", "InnerLinkColor={rgb}{0,0,0}",
+        "OuterLinkColor={rgb}{0.1,0.2,0.6}",
+        # boxed notes ("Try it in JupyterLab"): a frame all round, a light background
+        "div.note_border-width=0.6pt", "div.note_border-TeXcolor={rgb}{0.35,0.55,0.35}",
+        "div.note_background-TeXcolor={rgb}{0.95,0.98,0.95}", "div.note_padding=6pt",
+        "div.tip_border-width=0.6pt", "div.tip_border-TeXcolor={rgb}{0.35,0.55,0.35}",
+        "div.tip_background-TeXcolor={rgb}{0.95,0.98,0.95}", "div.tip_padding=6pt",
+        "pre_border-width=0.4pt", "pre_background-TeXcolor={rgb}{0.97,0.97,0.97}",
+    ]),
+}
