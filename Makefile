@@ -25,8 +25,9 @@ test: venv system
 example: venv
 	$(PY) -m jerie sheet
 
+# the course book (book/, Sphinx + myst-nb): build/site/ and build/handouts/*.pdf
 handouts: venv system
-	$(PY) tools/build_handouts.py
+	$(PY) tools/build_book.py
 
 lab: venv
 	$(VENV)/bin/jupyter lab notebooks

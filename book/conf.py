@@ -68,7 +68,7 @@ numfig = True
 numfig_format = {"figure": "Figure %s", "table": "Table %s", "code-block": "Listing %s",
                  "section": "Section %s"}
 bibtex_bibfiles = ["references.bib"]
-bibtex_default_style = "plain"
+bibtex_default_style = "jerie"  # plain, with volume(number) when no pages (jerie_book)
 bibtex_reference_style = "author_year"
 # every notebook that cites ends with its own list (jerie_book adds it), and the book has
 # the whole list: the same entry twice, on purpose
@@ -79,6 +79,7 @@ html_theme = "sphinx_book_theme"
 html_title = "Jerie: analytical aerial triangulation"
 html_static_path = ["_static"]
 html_css_files = ["jerie.css"]
+html_favicon = "_static/favicon.svg"  # else the browser asks the server for /favicon.ico
 html_theme_options = {
     "home_page_in_toc": True,
     "show_navbar_depth": 1,
@@ -88,6 +89,7 @@ html_theme_options = {
     "use_source_button": False,
     "launch_buttons": {},
     "navigation_with_keys": False,
+    "default_mode": "light",
 }
 html_last_updated_fmt = None
 html_copy_source = False
@@ -131,6 +133,7 @@ latex_domain_indices = False
 latex_elements = {
     "papersize": "a4paper",
     "pointsize": "11pt",
+    "extraclassoptions": "openany,oneside",
     "fontpkg": r"""\setmainfont{CMU Serif}
 \setsansfont{CMU Sans Serif}
 \setmonofont{DejaVu Sans Mono}[Scale=MatchLowercase]""",
@@ -145,7 +148,7 @@ latex_elements = {
     "figure_align": "htbp",
     "sphinxsetup": ",".join([
         "hmargin={2.2cm,2.2cm}", "vmargin={2.3cm,2.3cm}",
-        "TitleColor={rgb}{0,0,0}", "InnerLinkColor={rgb}{0,0,0}",
+        r"HeaderFamily=\rmfamily\bfseries", "TitleColor={rgb}{0,0,0}", "InnerLinkColor={rgb}{0,0,0}",
         "OuterLinkColor={rgb}{0.1,0.2,0.6}",
         # boxed notes ("Try it in JupyterLab"): a frame all round, a light background
         "div.note_border-width=0.6pt", "div.note_border-TeXcolor={rgb}{0.35,0.55,0.35}",

@@ -1,7 +1,8 @@
 """Determinism (issue 7): executing a notebook twice gives identical text outputs.
 
 Each notebook of a representative subset is executed twice, each time in a fresh kernel
-the way the handout build runs it (``tools/build_handouts.py``), the two with different
+the way the book build runs it (jupyter-cache's executor, as myst-nb calls it in
+``tools/build_book.py``), the two with different
 string-hash seeds (PYTHONHASHSEED 0 and 1: set and dict orders of strings differ between
 them); every text output (streams, text/plain, text/html, text/latex, errors) must be the
 same. Aside, as the issue allows: timings and memory addresses in reprs. (The element ids
@@ -25,13 +26,13 @@ gave identical text outputs.
 from __future__ import annotations
 
 import difflib
-import importlib.util
-import os
 import re
 from pathlib import Path
 
 import nbformat
 import pytest
+
+from conftest import execute_like_the_build
 
 REPO = Path(__file__).resolve().parent.parent
 NOTEBOOKS = REPO / "notebooks"
@@ -81,35 +82,19 @@ def test_aside_patterns_leave_numbers_alone():
     assert normalised(kept) == kept
 
 
-def _build_module():
-    spec = importlib.util.spec_from_file_location("jerie_build_handouts",
-                                                  REPO / "tools" / "build_handouts.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def execute(module, path, out, hash_seed):
-    """Execute ``path`` in a fresh kernel like the handout build; the executed notebook."""
-    saved = dict(os.environ)
-    try:
-        os.environ.update(module.kernel_environment(out.parent / "scratch"))
-        os.environ["PYTHONHASHSEED"] = hash_seed
-        result = module.execute_task(str(path), str(out), str(NOTEBOOKS), 600)
-    finally:
-        os.environ.clear()
-        os.environ.update(saved)
-    assert result["ok"], f"{path.name} failed to execute:\n{result['error']}"
-    return nbformat.read(out, as_version=4)
+def execute(path, out, hash_seed):
+    """Execute ``path`` in a fresh kernel like the book build; the executed notebook."""
+    nb, error = execute_like_the_build(path, out, {"PYTHONHASHSEED": hash_seed})
+    assert not error, f"{path.name} failed to execute:\n{error}"
+    return nb
 
 
 @pytest.mark.parametrize("name", SUBSET)
 def test_notebook_executed_twice_gives_the_same_text(tmp_path, name):
     path = NOTEBOOKS / name
     assert path.exists(), f"{name} is gone: update SUBSET in {__file__}"
-    module = _build_module()
-    first = text_outputs(execute(module, path, tmp_path / "a" / name, "0"))
-    second = text_outputs(execute(module, path, tmp_path / "b" / name, "1"))
+    first = text_outputs(execute(path, tmp_path / "a" / name, "0"))
+    second = text_outputs(execute(path, tmp_path / "b" / name, "1"))
     assert first, f"{name} has no text output to compare"
     assert [o[:2] for o in first] == [o[:2] for o in second], "different outputs"
     for (cell, kind, a), (_, _, b) in zip(first, second):

@@ -1,22 +1,20 @@
 """The classroom notebooks: stored without outputs, and each executes from a fresh kernel.
 
-Execution is checked on the handout build (``tools/build_handouts.py``, which executes every
-``notebooks/NN-name.ipynb`` in a fresh kernel), run once per test session into a temporary
-folder and shared with ``tests/test_handouts.py`` (the fixture ``handout_build`` of conftest.py). A notebook
-outside the NN-name pattern (not part of the handouts) is executed here directly.
+Execution is checked on the book build (``tools/build_book.py``: myst-nb executes every
+``notebooks/NN-name.ipynb`` in a fresh kernel, once), run once per test session into a
+temporary folder and shared with ``tests/test_handouts.py`` and ``tests/test_site.py`` (the
+fixture ``book_build`` of conftest.py). A notebook outside the NN-name pattern (not part of
+the book) is executed here directly, the way the build executes.
 """
 
 from __future__ import annotations
 
-import importlib.util
-import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import nbformat
 import pytest
+
+from conftest import execute_like_the_build
 
 
 # one xdist worker runs every test of the handout build (make test: -n 2 --dist loadgroup)
@@ -24,7 +22,6 @@ pytestmark = pytest.mark.xdist_group("handouts")
 
 REPO = Path(__file__).resolve().parent.parent
 NOTEBOOK_DIR = REPO / "notebooks"
-BUILD_SCRIPT = REPO / "tools" / "build_handouts.py"
 ALL_NOTEBOOKS = sorted(NOTEBOOK_DIR.glob("*.ipynb"))
 NUMBERED = sorted(NOTEBOOK_DIR.glob("[0-9][0-9]-*.ipynb"))
 
@@ -72,54 +69,43 @@ def test_first_code_cell_sets_up_the_display(path):
 
 
 @pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
-def test_executes_from_a_fresh_kernel(handout_build, path):
-    root, report, log = handout_build
-    assert report is not None, f"the handout build wrote no report:\n{log}"
-    rec = {r["name"]: r for r in report["notebooks"]}.get(path.name)
-    assert rec is not None, f"the build did not take {path.name}:\n{log}"
-    assert rec.get("executed"), f"{path.name} failed to execute:\n{rec.get('error')}"
-
-
-def _load_build_module():
-    spec = importlib.util.spec_from_file_location("jerie_build_handouts", BUILD_SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+def test_executes_from_a_fresh_kernel(book_build, path):
+    root, report, log = book_build
+    assert report is not None, f"the book build wrote no report:\n{log}"
+    assert path.name in report["execution_seconds"], (
+        f"the build did not execute {path.name}:\n{log}")
+    executed = root / "jupyter_execute" / "notebooks" / path.name
+    assert executed.exists(), f"no executed copy of {path.name}:\n{log}"
+    nb = nbformat.read(executed, as_version=4)
+    errors = [i for i, c in enumerate(nb.cells, start=1) if c.cell_type == "code"
+              for o in c.get("outputs", []) if o.get("output_type") == "error"]
+    assert not errors, f"{path.name}: cells {errors} raised"
 
 
 OTHERS = [p for p in ALL_NOTEBOOKS if p not in NUMBERED]
 
 
 def test_other_notebooks_execute(tmp_path):
-    """Notebooks outside the NN-name pattern are not handouts, but they must run too."""
-    if not OTHERS:
-        return
-    mod = _load_build_module()
-    saved = dict(os.environ)
+    """Notebooks outside the NN-name pattern are not in the book, but they must run too."""
     failed = {}
-    try:
-        os.environ.update(mod.kernel_environment(tmp_path / "scratch"))
-        for path in OTHERS:
-            res = mod.execute_task(str(path), str(tmp_path / path.name), str(NOTEBOOK_DIR), 600)
-            if not res["ok"]:
-                failed[path.name] = res["error"]
-    finally:
-        os.environ.clear()
-        os.environ.update(saved)
+    for path in OTHERS:
+        _, error = execute_like_the_build(path, tmp_path / path.name)
+        if error:
+            failed[path.name] = error
     assert not failed, "\n\n".join(f"{k} failed to execute:\n{v}" for k, v in failed.items())
 
 
-def _executed(handout_build, path):
-    root, report, log = handout_build
-    executed = root / "notebooks" / path.name
+def _executed(book_build, path):
+    root, report, log = book_build
+    executed = root / "jupyter_execute" / "notebooks" / path.name
     assert executed.exists(), f"no executed copy of {path.name}:\n{log}"
     return nbformat.read(executed, as_version=4)
 
 
 @pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
-def test_figures_have_a_vector_copy(handout_build, path):
+def test_figures_have_a_vector_copy(book_build, path):
     """Every PNG figure also carries PDF (or SVG), which the handout uses: vector graphics."""
-    nb = _executed(handout_build, path)
+    nb = _executed(book_build, path)
     raster_only = [
         i for i, cell in enumerate(nb.cells, start=1) if cell.cell_type == "code"
         for out in cell.get("outputs", [])
@@ -133,9 +119,9 @@ def test_figures_have_a_vector_copy(handout_build, path):
 
 
 @pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
-def test_tables_have_a_latex_form(handout_build, path):
+def test_tables_have_a_latex_form(book_build, path):
     """HTML tables also carry text/latex, so the PDF shows a real table (show_table)."""
-    nb = _executed(handout_build, path)
+    nb = _executed(book_build, path)
     plain = [
         i for i, cell in enumerate(nb.cells, start=1) if cell.cell_type == "code"
         for out in cell.get("outputs", [])

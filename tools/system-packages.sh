@@ -3,7 +3,7 @@
 # As root on a Debian-like system, install what is missing with apt-get; otherwise stop
 # with one line saying exactly what to install.
 set -u
-packages="texlive-xetex texlive-fonts-recommended texlive-plain-generic pandoc fonts-cmu fonts-dejavu-core poppler-utils libreoffice-calc chromium chromium-driver"
+packages="texlive-xetex texlive-fonts-recommended texlive-plain-generic pandoc texlive-latex-extra latexmk preview-latex-style dvisvgm fonts-cmu fonts-dejavu-core poppler-utils libreoffice-calc chromium chromium-driver"
 missing=""
 for p in $packages; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

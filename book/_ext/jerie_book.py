@@ -2,11 +2,18 @@
 
 * ``errata-table``: the errata table, built from :func:`derivations.errata.records` (every
   printed formula derived afresh when the page is built); nothing typed by hand.
+* A ``text/latex`` output that is not delimited math (a table of
+  :func:`classroom.display.show_table`) is LaTeX for the PDF, as nbconvert takes it; myst-nb
+  would typeset it as a formula. Delimited math (SymPy) stays a formula, and in the PDF is
+  shrunk to the line when it is wider.
 * In print there is no toggle: code cells tagged ``hide-input`` / ``hide-output`` /
   ``hide-cell`` print no code / no output / nothing (myst-nb hides them only in HTML).
+  A code cell that fits on a page is not split across two (``\needspace``).
 * The site's math: sphinx.ext.imgmath makes SVG with LaTeX and dvisvgm, one LaTeX run per
   formula (some 0.4 s each); they are made here in one run for the whole book first, under
   the names imgmath gives them, and imgmath finds them made.
+* The references in pybtex's "plain" style, but an article's volume and number are printed
+  when its pages are not known (plain drops them).
 * A notebook's handout (its own PDF) ends with the works it cites: the citations link to
   the book's references page, which is not part of that PDF, so the entries are copied in.
 """
@@ -94,6 +101,29 @@ class ErrataTable(SphinxDirective):
         return [summary, main, lead, misprints]
 
 
+def render_text_latex(self, data):
+    """myst-nb's text/latex renderer, for LaTeX that is not math: raw LaTeX."""
+    from myst_nb.core.render import strip_latex_delimiters
+
+    if strip_latex_delimiters(data.string) == data.string.strip():
+        return [nodes.raw("", data.string, format="latex")]
+    return _myst_nb_text_latex(self, data)
+
+
+class WideFormulas(SphinxPostTransform):
+    """LaTeX: a formula output (SymPy) on a line of its own, shrunk when wider than it."""
+
+    default_priority = 199
+    formats = ("latex",)
+
+    def run(self, **kwargs):
+        for block in list(self.document.findall(nodes.math_block)):
+            if "text_latex" in block["classes"]:
+                tex = (r"\par\smallskip{\centering\adjustbox{max width=\linewidth}"
+                       r"{$\displaystyle " + block.astext() + r"$}\par}\smallskip" + "\n")
+                block.replace_self(nodes.raw("", tex, format="latex"))
+
+
 class HideInPrint(SphinxPostTransform):
     """LaTeX: drop the parts of a code cell that HTML shows behind a toggle."""
 
@@ -109,6 +139,11 @@ class HideInPrint(SphinxPostTransform):
                 cell.remove(part)
             if not cell.children:
                 cell.parent.remove(cell)
+        for code in list(self.document.findall(nodes.literal_block)):
+            if code.parent.get("nb_element") == "cell_code_source":
+                lines = code.astext().count("\n") + 3
+                code.parent.insert(code.parent.index(code), nodes.raw(
+                    "", r"\needspace{%d\baselineskip}" % lines + "\n", format="latex"))
 
 
 def add_cited_works(app, doctree, docname):
@@ -135,17 +170,6 @@ def add_cited_works(app, doctree, docname):
         doctree += thebibliography("", *entries)
 
 
-def _not_shown_in_html(node) -> bool:
-    """A text/latex output (a table's LaTeX form) beside a form HTML prefers to it."""
-    mime = node.parent
-    while mime is not None and "mime_type" not in mime:
-        mime = mime.parent
-    if mime is None or mime["mime_type"] != "text/latex":
-        return False
-    others = {c.get("mime_type") for c in mime.parent.children} - {"text/latex", "text/plain"}
-    return bool(others)
-
-
 def prerender_math(app, builder):
     """Every formula of the site as SVG in one LaTeX and one dvisvgm run (imgmath's names)."""
     if getattr(builder, "math_renderer_name", None) != "imgmath":
@@ -157,8 +181,6 @@ def prerender_math(app, builder):
     for docname in sorted(builder.env.found_docs):
         for node in builder.env.get_doctree(docname).findall(
                 lambda n: isinstance(n, (nodes.math, nodes.math_block))):
-            if _not_shown_in_html(node):
-                continue
             if isinstance(node, nodes.math):
                 math = "$" + node.astext() + "$"
             elif node.get("no-wrap", node.get("nowrap", False)):
@@ -199,7 +221,35 @@ def prerender_math(app, builder):
     logger.info("jerie: %d formulas made in one LaTeX run", len(todo))
 
 
+def _style():
+    from pybtex.style.formatting.plain import Style
+    from pybtex.style.formatting.unsrt import date
+    from pybtex.style.template import (field, join, optional, optional_field, sentence, tag,
+                                       toplevel)
+
+    class JerieStyle(Style):
+        def get_article_template(self, e):
+            if "pages" in e.fields:
+                return super().get_article_template(e)
+            volume = optional[join[field("volume"), optional["(", field("number"), ")"]]]
+            return toplevel[self.format_names("author"), self.format_title(e, "title"),
+                            sentence[tag("em")[field("journal")], volume, date],
+                            sentence[optional_field("note")], self.format_web_refs(e)]
+
+    return JerieStyle
+
+
 def setup(app):
+    import pybtex.plugin
+
+    pybtex.plugin.register_plugin("pybtex.style.formatting", "jerie", _style())
+    global _myst_nb_text_latex
+    from myst_nb.core.render import NbElementRenderer
+
+    if NbElementRenderer.render_text_latex is not render_text_latex:
+        _myst_nb_text_latex = NbElementRenderer.render_text_latex
+        NbElementRenderer.render_text_latex = render_text_latex
+    app.add_post_transform(WideFormulas)
     app.add_directive("errata-table", ErrataTable)
     app.add_post_transform(HideInPrint)
     app.connect("doctree-resolved", add_cited_works)
