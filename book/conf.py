@@ -47,7 +47,8 @@ nb_execution_mode = "cache"  # execute once, keep the outputs in jupyter-cache
 nb_execution_cache_path = os.environ.get("JERIE_BOOK_CACHE",
                                          str(REPO / "build" / "jupyter-cache"))
 nb_execution_timeout = 600
-nb_execution_raise_on_error = True  # a failing cell stops the build
+# a failing cell is reported with its traceback; tools/build_book.py then stops the build
+nb_execution_raise_on_error = False
 nb_execution_show_tb = True
 nb_execution_in_temp = False  # kernels run in notebooks/
 nb_merge_streams = True

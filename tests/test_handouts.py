@@ -1,9 +1,18 @@
-"""The PDF handouts: one per notebook plus the combined one, with their text intact.
+"""The PDF handouts: one per notebook plus the whole book, fit to hand out.
 
-The build (``tools/build_handouts.py``) runs once per test session into a temporary folder
-(the session fixture ``handout_build`` of tests/conftest.py, shared with
-tests/test_notebooks.py). Missing tools are not a reason to skip: the build, ``pdftotext`` and the fonts are part of the project's environment (CI
-installs them with tools/system-packages.sh), so their absence fails with the fix named.
+The book build (``tools/build_book.py``: Sphinx, myst-nb, latexmk) runs once per test session
+into a temporary folder (the session fixture ``book_build`` of tests/conftest.py, shared
+with tests/test_notebooks.py and tests/test_site.py). Missing tools are not a reason to skip:
+the build, ``pdftotext`` and the fonts are part of the project's environment (CI installs
+them with tools/system-packages.sh), so their absence fails with the fix named.
+
+What a handout must not show (read from its text with pdftotext): an import line, a call of
+the display plumbing (``show_table(``), or a Python identifier with an underscore outside
+the code it prints. "Outside the code" is decided by counting: an identifier may appear in
+the PDF at most as often as in the code cells the handout prints (cells not tagged
+``remove-input``, ``hide-input`` or ``remove-cell``); an extra one is in prose, a table, a
+caption or an output. Every figure is numbered and captioned: each figure cell (cell
+metadata ``mystnb.figure``) gives a "Figure N.k", and no image is printed without one.
 """
 
 from __future__ import annotations
@@ -26,7 +35,6 @@ pytestmark = pytest.mark.xdist_group("handouts")
 
 REPO = Path(__file__).resolve().parent.parent
 NOTEBOOK_DIR = REPO / "notebooks"
-BUILD_SCRIPT = REPO / "tools" / "build_handouts.py"
 NUMBERED = sorted(NOTEBOOK_DIR.glob("[0-9][0-9]-*.ipynb"))
 COMBINED = "jerie-handouts.pdf"
 PAPER_TITLE = "A Contribution to the Problem of Analytical Aerial Triangulation"
@@ -54,12 +62,6 @@ GREEK_MACROS = {
 GREEK_MACRO_RE = re.compile(r"\\(" + "|".join(sorted(GREEK_MACROS, key=len, reverse=True))
                             + r")(?![A-Za-z])")
 H1_RE = re.compile(r"^[ ]{0,3}#[ \t]+(.+?)(?:[ \t]+#+)?[ \t]*$", re.M)
-
-
-# ---------------------------------------------------------------------------------------
-# The session build: the fixture handout_build of tests/conftest.py
-# ---------------------------------------------------------------------------------------
-
 
 
 # ---------------------------------------------------------------------------------------
@@ -131,52 +133,128 @@ def _ids(paths):
     return [p.name for p in paths]
 
 
-def _pdf(handout_build, name: str) -> Path:
-    root, report, log = handout_build
+def _pdf(book_build, name: str) -> Path:
+    root, report, log = book_build
     pdf = root / "handouts" / name
     assert pdf.exists(), f"{name} was not built:\n{log}"
     return pdf
+
+
+def _executed(book_build, path: Path):
+    root, report, log = book_build
+    executed = root / "jupyter_execute" / "notebooks" / path.name
+    assert executed.exists(), f"no executed copy of {path.name}:\n{log}"
+    return nbformat.read(executed, as_version=4)
+
+
+def printed_code(nb) -> str:
+    """The source of the code cells a handout prints (the tags say which)."""
+    return "\n".join(text for kind, text in shown_cells(nb) if kind == "code")
+
+
+IDENTIFIER_RE = re.compile(r"(?<![\w/.])[A-Za-z][A-Za-z0-9]*_[A-Za-z0-9_]+(?![\w(])|"
+                           r"(?<![\w/.])[A-Za-z][A-Za-z0-9]*_[A-Za-z0-9_]*\(")
+IMPORT_RE = re.compile(r"^\s*(import [A-Za-z_]|from [A-Za-z_.]+ import )", re.M)
+
+
+def identifiers_outside_code(pdf_text: str, code: str) -> dict[str, int]:
+    """Identifiers with an underscore that the PDF shows more often than its printed code."""
+    def count(text):
+        out: dict[str, int] = {}
+        for m in IDENTIFIER_RE.finditer(text):
+            name = m.group(0).rstrip("(")
+            out[name] = out.get(name, 0) + 1
+        return out
+
+    in_code = count(code)
+    return {k: n - in_code.get(k, 0) for k, n in count(pdf_text).items()
+            if n > in_code.get(k, 0)}
+
+
+def figure_cells(nb) -> tuple[int, int]:
+    """(figure cells with a caption, image outputs printed) of an executed notebook."""
+    figures = images = 0
+    for cell in nb.cells:
+        tags = set(cell.metadata.get("tags", []))
+        if cell.cell_type != "code" or tags & {"remove-cell", "remove-output", "hide-output"}:
+            continue
+        shown = sum(1 for o in cell.get("outputs", []) if {"image/png", "application/pdf",
+                    "image/svg+xml"} & set(o.get("data", {})))
+        images += shown
+        fig = (cell.metadata.get("mystnb") or {}).get("figure") or {}
+        if shown and fig.get("caption"):
+            figures += shown
+    return figures, images
 
 
 # ---------------------------------------------------------------------------------------
 # The build and its PDFs
 # ---------------------------------------------------------------------------------------
 
-def test_build_succeeds(handout_build):
-    root, report, log = handout_build
-    assert report is not None, f"the handout build wrote no report:\n{log}"
-    assert report["tool_error"] is None, report["tool_error"]
-    assert report["ok"], f"the handout build failed ({report['failures']}):\n{log}"
+def test_build_succeeds(book_build):
+    root, report, log = book_build
+    assert report is not None, f"the book build wrote no report:\n{log}"
+    assert report["ok"], f"the book build failed:\n{log}"
     assert "exit status 0" in log, log
 
 
-def test_one_pdf_per_notebook_plus_the_combined_one(handout_build):
-    root, report, log = handout_build
+def test_one_pdf_per_notebook_plus_the_combined_one(book_build):
+    root, report, log = book_build
     made = {p.name for p in (root / "handouts").glob("*.pdf")}
     expected = {f"{p.stem}.pdf" for p in NUMBERED} | {COMBINED}
     assert made == expected, f"made {sorted(made)}, expected {sorted(expected)}\n{log}"
 
 
 @pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
-def test_handout_text(handout_build, path):
-    pdf = _pdf(handout_build, f"{path.stem}.pdf")
+def test_handout_text(book_build, path):
+    pdf = _pdf(book_build, f"{path.stem}.pdf")
     nb = nbformat.read(path, as_version=4)
     text = normalize(pdftotext(pdf))
     title = plain_title(notebook_title(path, nb))
     assert title in text, f"{pdf.name}: the title {title!r} is not in the PDF text"
     assert PAPER_TITLE in text, f"{pdf.name}: the title block does not cite the paper"
+    number = int(path.name[:2])
+    assert f"Handout {number}" in text, f"{pdf.name}: no 'Handout {number}' in the title block"
     missing = sorted(greek_letters(nb) - set(text))
     assert not missing, (
         f"{pdf.name}: Greek letters of the notebook missing from the PDF text: {missing} "
-        "(a font without Greek? see tools/handout_template)"
+        "(a font without Greek? see book/conf.py latex_elements['fontpkg'])"
     )
     leaked = [s for s in FORBIDDEN if s in text]
     assert not leaked, f"{pdf.name}: object reprs or raw LaTeX on the page: {leaked}"
 
 
 @pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
-def test_handout_pages_are_numbered(handout_build, path):
-    pdf = _pdf(handout_build, f"{path.stem}.pdf")
+def test_handout_prints_no_machinery(book_build, path):
+    """No import line, no show_table( call, no identifier outside the printed code."""
+    pdf = _pdf(book_build, f"{path.stem}.pdf")
+    raw = unicodedata.normalize("NFKC", pdftotext(pdf))
+    imports = [ln.strip() for ln in raw.splitlines() if IMPORT_RE.match(ln)]
+    assert not imports, f"{pdf.name}: import lines printed (tag their cells remove-input): {imports}"
+    assert "show_table(" not in raw, f"{pdf.name}: a show_table( call is printed"
+    extra = identifiers_outside_code(raw, printed_code(_executed(book_build, path)))
+    assert not extra, (
+        f"{pdf.name}: Python identifiers printed outside its code cells (name: how many "
+        f"times more than in the printed code): {extra}")
+
+
+@pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
+def test_every_figure_numbered_and_captioned(book_build, path):
+    pdf = _pdf(book_build, f"{path.stem}.pdf")
+    figures, images = figure_cells(_executed(book_build, path))
+    assert figures == images, (
+        f"{path.name}: {images} figures printed, {figures} of them with a caption "
+        "(cell metadata mystnb.figure.caption)")
+    text = normalize(pdftotext(pdf))
+    number = int(path.name[:2])
+    for k in range(1, figures + 1):
+        assert f"Figure {number}.{k}" in text, f"{pdf.name}: no 'Figure {number}.{k}'"
+    assert f"Figure {number}.{figures + 1}" not in text, f"{pdf.name}: more figures numbered"
+
+
+@pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
+def test_handout_pages_are_numbered(book_build, path):
+    pdf = _pdf(book_build, f"{path.stem}.pdf")
     for page in (1, 2):
         lines = [ln.strip() for ln in pdftotext(pdf, page).splitlines() if ln.strip()]
         if not lines:  # a one-page handout has no page 2
@@ -184,8 +262,8 @@ def test_handout_pages_are_numbered(handout_build, path):
         assert lines[-1] == str(page), f"{pdf.name}: page {page} ends with {lines[-1]!r}"
 
 
-def test_combined_handout_text(handout_build):
-    pdf = _pdf(handout_build, COMBINED)
+def test_combined_handout_text(book_build):
+    pdf = _pdf(book_build, COMBINED)
     text = normalize(pdftotext(pdf))
     assert PAPER_TITLE in text
     greek: set[str] = set()
@@ -198,43 +276,49 @@ def test_combined_handout_text(handout_build):
     assert not missing, f"{COMBINED}: Greek letters missing from the PDF text: {missing}"
     leaked = [s for s in FORBIDDEN if s in text]
     assert not leaked, f"{COMBINED}: object reprs or raw LaTeX on the page: {leaked}"
+    assert "Errata of the printed paper" in text, f"{COMBINED}: no errata chapter"
 
 
-def test_combined_handout_has_every_page(handout_build):
-    """The combined handout is at least as long as the handouts it merges (less their
-    title pages' share) and numbers its pages continuously."""
-    root, report, log = handout_build
-    assert report and report.get("combined"), f"no combined handout in the report:\n{log}"
-    pages = [r.get("pages") or 0 for r in report["notebooks"]]
-    assert report["combined"]["pages"] >= sum(pages) - len(pages), report["combined"]
-    last = report["combined"]["pages"]
-    lines = [ln.strip() for ln in pdftotext(_pdf(handout_build, COMBINED), last).splitlines() if ln.strip()]
-    assert lines and lines[-1] == str(last)
+def test_combined_handout_ends_with_the_references(book_build):
+    """The whole book's last pages: the References, Jerie's paper among them with its
+    journal, volume and year."""
+    pdf = _pdf(book_build, COMBINED)
+    text = pdftotext(pdf)
+    assert "\nReferences\n" in text, f"{COMBINED}: no References section"
+    refs = normalize(text[text.rindex("\nReferences\n"):])
+    assert "A contribution to the problem of analytical aerial triangulation" in refs, refs[:500]
+    assert "Photogrammetric Engineering, 24(2), 1958" in refs, refs[:500]
 
 
-def _records(report):
-    return [(r.get("pdf") or r["name"], r) for r in report["notebooks"]] + (
-        [(COMBINED, report["combined"])] if report.get("combined") else []
-    )
+def test_combined_handout_has_every_page(book_build):
+    """The whole book is at least as long as the handouts it holds (less their title
+    blocks) and numbers its pages continuously from 1."""
+    root, report, log = book_build
+    pages = {r["pdf"]: r["pages"] for r in report["pdfs"]}
+    handouts = [n for p, n in pages.items() if p != COMBINED]
+    assert len(handouts) == len(NUMBERED), pages
+    assert pages[COMBINED] >= sum(handouts) - len(handouts), pages
+    last = pages[COMBINED]
+    lines = [ln.strip() for ln in pdftotext(_pdf(book_build, COMBINED), last).splitlines()
+             if ln.strip()]
+    assert lines and lines[-1] == str(last), f"{COMBINED}: the last page is not numbered {last}"
 
 
-def test_no_glyph_missing_from_the_fonts(handout_build):
-    root, report, log = handout_build
+def test_no_glyph_missing_from_the_fonts(book_build):
+    root, report, log = book_build
     assert report is not None, log
-    missing = {name: r.get("missing_glyphs") for name, r in _records(report) if r.get("missing_glyphs")}
+    missing = {r["pdf"]: r["missing_glyphs"] for r in report["pdfs"] if r["missing_glyphs"]}
     assert not missing, (
         f"characters the handout fonts lack (they print blank): {missing}; add them to the "
-        "fallback list in tools/handout_template/index.tex.j2 or write them otherwise"
+        "fallback list in book/_latex/jerie.sty or write them otherwise"
     )
 
 
-def test_no_line_runs_into_the_margin(handout_build):
-    root, report, log = handout_build
+def test_no_line_runs_into_the_margin(book_build):
+    root, report, log = book_build
     assert report is not None, log
-    wide = {
-        name: [o for o in r.get("overfull") or [] if float(o.split("pt")[0]) > MAX_OVERFULL_PT]
-        for name, r in _records(report)
-    }
+    wide = {r["pdf"]: [o for o in r["overfull"] if float(o.split("pt")[0]) > MAX_OVERFULL_PT]
+            for r in report["pdfs"]}
     wide = {k: v for k, v in wide.items() if v}
     assert not wide, f"lines wider than the text by more than {MAX_OVERFULL_PT} pt: {wide}"
 
@@ -243,9 +327,20 @@ def test_no_line_runs_into_the_margin(handout_build):
 # The build's command line
 # ---------------------------------------------------------------------------------------
 
+def _fixture_project(tmp_path: Path, notebooks: dict[str, nbformat.NotebookNode]) -> Path:
+    """A copy of book/ (same conf.py, extension, style) over the given notebooks."""
+    book = tmp_path / "book"
+    shutil.copytree(REPO / "book", book, symlinks=True,
+                    ignore=shutil.ignore_patterns("notebooks", "errata.md"))
+    (book / "notebooks").mkdir()
+    for name, nb in notebooks.items():
+        nbformat.write(nb, book / "notebooks" / name)
+    index = (book / "index.md").read_text().replace("errata\n", "")
+    (book / "index.md").write_text(index)
+    return book
+
+
 def test_failing_cell_stops_the_build(tmp_path):
-    nb_dir, out = tmp_path / "nbs", tmp_path / "out"
-    nb_dir.mkdir()
     nb = nbformat.v4.new_notebook()
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3", "language": "python"}
     nb.cells = [
@@ -254,29 +349,23 @@ def test_failing_cell_stops_the_build(tmp_path):
         nbformat.v4.new_code_cell("raise ValueError('deliberate failure ω')"),
         nbformat.v4.new_code_cell("print('not reached')"),
     ]
-    nbformat.write(nb, nb_dir / "01-fails.ipynb")
+    book = _fixture_project(tmp_path, {"01-fails.ipynb": nb})
     proc = subprocess.run(
-        [sys.executable, str(BUILD_SCRIPT), "--notebooks", str(nb_dir), "--out", str(out),
-         "--jobs", "1"],
-        cwd=REPO, capture_output=True, text=True, timeout=300,
-    )
-    assert proc.returncode == 1, proc.stdout + proc.stderr
-    assert "01-fails.ipynb" in proc.stderr
-    assert "cell 3" in proc.stderr and "ValueError" in proc.stderr
-    assert "deliberate failure ω" in proc.stderr
-    assert not list((out / "handouts").glob("*.pdf")), "no PDF after a failed execution"
-    report = json.loads((out / "handouts" / "build-report.json").read_text())
-    assert report["ok"] is False and report["failures"] == ["01-fails.ipynb"]
+        [sys.executable, str(REPO / "tools" / "build_book.py"), "--book", str(book), "--out",
+         str(tmp_path / "out")], cwd=REPO, capture_output=True, text=True, timeout=600)
+    assert proc.returncode != 0, proc.stdout + proc.stderr
+    err = proc.stderr
+    assert "01-fails" in err and "ValueError" in err and "deliberate failure ω" in err, err
+    assert not list((tmp_path / "out" / "handouts").glob("*.pdf")), "a PDF after a failure"
 
 
 def test_only_names_an_unknown_notebook(tmp_path):
     proc = subprocess.run(
-        [sys.executable, str(BUILD_SCRIPT), "--only", "99", "--out", str(tmp_path)],
-        cwd=REPO, capture_output=True, text=True, timeout=60,
+        [sys.executable, str(REPO / "tools" / "build_book.py"), "--only", "99", "--out",
+         str(tmp_path)], cwd=REPO, capture_output=True, text=True, timeout=60,
     )
     assert proc.returncode != 0
     assert "no notebook '99'" in proc.stderr
-
 
 # ---------------------------------------------------------------------------------------
 # classroom.display: the tables and figures the handouts rely on

@@ -72,7 +72,7 @@ def test_first_code_cell_sets_up_the_display(path):
 def test_executes_from_a_fresh_kernel(book_build, path):
     root, report, log = book_build
     assert report is not None, f"the book build wrote no report:\n{log}"
-    assert path.name in report["execution_seconds"], (
+    assert path.stem in report["execution_seconds"], (
         f"the build did not execute {path.name}:\n{log}")
     executed = root / "jupyter_execute" / "notebooks" / path.name
     assert executed.exists(), f"no executed copy of {path.name}:\n{log}"

@@ -106,11 +106,22 @@ def latexmk(tex: Path) -> dict:
     }
 
 
-def execution_seconds(cache: Path) -> dict[str, float]:
+def execution_seconds(cache: Path, notebooks: list[Path]) -> dict[str, float]:
+    """Seconds each notebook took to execute, as jupyter-cache recorded it for the notebook
+    as it is now (a notebook whose cells raised has no such record)."""
+    import nbformat
     from jupyter_cache import get_cache
 
-    return {Path(r.uri).name: round(r.data.get("execution_seconds", 0.0), 2)
-            for r in get_cache(str(cache)).list_cache_records()}
+    if not cache.exists():
+        return {}
+    db, found = get_cache(str(cache)), {}
+    for path in notebooks:
+        try:
+            record = db.match_cache_notebook(nbformat.read(path, as_version=4))
+        except KeyError:
+            continue
+        found[path.stem] = round(record.data.get("execution_seconds", 0.0), 2)
+    return found
 
 
 def main(argv=None) -> int:
@@ -124,6 +135,12 @@ def main(argv=None) -> int:
     t_start = time.perf_counter()
     out, book = Path(args.out).resolve(), Path(args.book).resolve()
     only = [w.strip() for item in args.only or [] for w in item.split(",") if w.strip()]
+    notebooks = sorted((book / "notebooks").glob("[0-9][0-9]-*.ipynb"))
+    stems = [p.stem for p in notebooks]
+    for w in only:
+        if not any(s[:2] == w.zfill(2) or s == w for s in stems):
+            raise SystemExit(f"build_book: no notebook {w!r} in {book / 'notebooks'} "
+                             f"(have: {', '.join(stems) or 'none'})")
     for d in ("doctrees", "site", "latex", "handouts"):  # nothing stale
         shutil.rmtree(out / d, ignore_errors=True)
     key = code_key()
@@ -136,17 +153,20 @@ def main(argv=None) -> int:
     env["JERIE_BOOK_CACHE"] = str(cache)
     timings: dict[str, float] = {}
     try:
+        first = "latex" if only else "html"
+        timings[f"sphinx_{first}"] = sphinx(first, book, out, args.jobs, env)
+        failed = sorted(set(stems) - set(execution_seconds(cache, notebooks)))
+        if failed:  # jupyter-cache keeps only notebooks that ran through
+            print(f"build_book: FAILED: a cell of {', '.join(failed)} raised (the traceback "
+                  "is above); no PDF made", file=sys.stderr)
+            return 1
         if not only:
-            timings["sphinx_html"] = sphinx("html", book, out, args.jobs, env)
-        timings["sphinx_latex"] = sphinx("latex", book, out, args.jobs, env)
+            timings["sphinx_latex"] = sphinx("latex", book, out, args.jobs, env)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
     texs = sorted((out / "latex").glob("*.tex"), key=lambda t: t.stem != COMBINED)
     if only:
-        texs = [t for t in texs if t.stem[:2] in {w.zfill(2) for w in only if w.isdigit()}
-                or t.stem in only]
-        if not texs:
-            raise SystemExit(f"build_book: no notebook {' '.join(only)!r} in {book}/notebooks")
+        texs = [t for t in texs if t.stem[:2] in {w.zfill(2) for w in only} or t.stem in only]
     t0 = time.perf_counter()
     with cf.ThreadPoolExecutor(max_workers=args.jobs) as pool:
         pdfs = list(pool.map(latexmk, texs))
@@ -160,7 +180,7 @@ def main(argv=None) -> int:
                   file=sys.stderr)
         for m in r["missing_glyphs"]:
             print(f"  warning: {r['pdf']}: glyph missing from the fonts: {m}", file=sys.stderr)
-    executed = execution_seconds(cache) if cache.exists() else {}
+    executed = execution_seconds(cache, notebooks)
     timings["total"] = time.perf_counter() - t_start
     report = {"ok": all(r["ok"] for r in pdfs), "code_key": key, "jobs": args.jobs,
               "execution_seconds": executed,

@@ -222,10 +222,10 @@ def prerender_math(app, builder):
 
 
 def _style():
+    from pybtex.style.formatting import toplevel
     from pybtex.style.formatting.plain import Style
     from pybtex.style.formatting.unsrt import date
-    from pybtex.style.template import (field, join, optional, optional_field, sentence, tag,
-                                       toplevel)
+    from pybtex.style.template import field, join, optional, optional_field, sentence, tag
 
     class JerieStyle(Style):
         def get_article_template(self, e):
