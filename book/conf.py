@@ -90,8 +90,8 @@ html_theme_options = {
     "use_source_button": False,
     "launch_buttons": {},
     "navigation_with_keys": False,
-    "default_mode": "light",
 }
+html_context = {"default_mode": "light"}  # no theme mode stored yet: light, no console error
 html_last_updated_fmt = None
 html_copy_source = False
 html_show_sourcelink = False

@@ -158,7 +158,9 @@ def add_cited_works(app, doctree, docname):
             if part.get("docname") == REFERENCES:
                 part.parent.remove(part)
         return
-    text = "".join(n.astext() for n in doctree.findall(nodes.raw) if "latex" in n["format"])
+    from sphinxcontrib.bibtex.nodes import raw_latex
+
+    text = "".join(n.rawsource for n in doctree.findall(raw_latex))
     cited = set(re.findall(r"\\hyperlink\{cite\." + REFERENCES + r":([^}]+)\}", text))
     if not cited:
         return
