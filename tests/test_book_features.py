@@ -119,7 +119,7 @@ def test_site_page_offline_with_math(built):
     assert not site_browser.leaving(page), site_browser.leaving(page)
     assert not site_browser.errors(page), site_browser.errors(page)
     assert not page.raw_math, page.raw_math
-    assert page.math_images >= 3 and not page.broken_math_images
+    assert page.math_images >= 4 and not page.broken_math_images  # 3 + the table header
     assert "Figure 1.1" in page.text and "0.123" in page.text
     colours, ink = site_browser.not_blank(png)
     assert colours > 50 and ink > 0.03

@@ -72,14 +72,15 @@ def normalize(text: str) -> str:
     """Text for comparing: NFKC (math italic ω -> ω, ligatures -> letters), plain quotes,
     no soft hyphens, whitespace collapsed."""
     text = unicodedata.normalize("NFKC", text)
-    text = text.translate(str.maketrans({"’": "'", "‘": "'", "“": '"', "”": '"', "\u00ad": None}))
+    text = text.translate(str.maketrans({"’": "'", "‘": "'", "“": '"', "”": '"', "\u00ad": None,
+                                         "∆": "Δ"}))  # TeX's math Delta reads as U+2206
     return re.sub(r"\s+", " ", text).strip()
 
 
-def pdftotext(pdf: Path, *pages: int) -> str:
+def pdftotext(pdf: Path, *pages: int, layout: bool = False) -> str:
     exe = shutil.which("pdftotext")
     assert exe, "pdftotext not found: install poppler-utils (tools/system-packages.sh does)"
-    args = [exe, "-enc", "UTF-8"]
+    args = [exe, "-enc", "UTF-8"] + (["-layout"] if layout else [])
     if pages:
         args += ["-f", str(pages[0]), "-l", str(pages[-1])]
     proc = subprocess.run(args + [str(pdf), "-"], capture_output=True, text=True)
@@ -256,7 +257,8 @@ def test_every_figure_numbered_and_captioned(book_build, path):
 def test_handout_pages_are_numbered(book_build, path):
     pdf = _pdf(book_build, f"{path.stem}.pdf")
     for page in (1, 2):
-        lines = [ln.strip() for ln in pdftotext(pdf, page).splitlines() if ln.strip()]
+        lines = [ln.strip() for ln in pdftotext(pdf, page, layout=True).splitlines()
+                 if ln.strip()]
         if not lines:  # a one-page handout has no page 2
             break
         assert lines[-1] == str(page), f"{pdf.name}: page {page} ends with {lines[-1]!r}"
@@ -299,8 +301,8 @@ def test_combined_handout_has_every_page(book_build):
     assert len(handouts) == len(NUMBERED), pages
     assert pages[COMBINED] >= sum(handouts) - len(handouts), pages
     last = pages[COMBINED]
-    lines = [ln.strip() for ln in pdftotext(_pdf(book_build, COMBINED), last).splitlines()
-             if ln.strip()]
+    lines = [ln.strip() for ln in pdftotext(_pdf(book_build, COMBINED), last, layout=True)
+             .splitlines() if ln.strip()]
     assert lines and lines[-1] == str(last), f"{COMBINED}: the last page is not numbered {last}"
 
 

@@ -113,8 +113,9 @@ def test_every_notebook_page_has_its_title(site_pages):
         heading = next(re.search(r"^#\s+(.+)$", c.source, re.M).group(1)
                        for c in nb.cells if c.cell_type == "markdown"
                        and re.search(r"^#\s+(.+)$", c.source, re.M))
-        words = re.sub(r"[*_`$]", "", heading).split()[:4]
-        text = " ".join(pages[f"notebooks/{nb_path.stem}.html"].text.split())
+        quotes = str.maketrans({"’": "'", "‘": "'", "“": '"', "”": '"'})
+        words = re.sub(r"[*_`$]", "", heading).translate(quotes).split()[:4]
+        text = " ".join(pages[f"notebooks/{nb_path.stem}.html"].text.translate(quotes).split())
         assert " ".join(words) in text, f"{nb_path.stem}: title {heading!r} not on its page"
 
 

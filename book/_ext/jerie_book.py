@@ -14,6 +14,8 @@
   the names imgmath gives them, and imgmath finds them made.
 * The references in pybtex's "plain" style, but an article's volume and number are printed
   when its pages are not known (plain drops them).
+* A table's HTML form (show_table) may hold ``$...$``; the site has no MathJax, so each
+  such formula becomes an imgmath SVG too.
 * A notebook's handout (its own PDF) ends with the works it cites: the citations link to
   the book's references page, which is not part of that PDF, so the entries are copied in.
 """
@@ -21,6 +23,7 @@
 from __future__ import annotations
 
 import copy
+import html
 import re
 import shutil
 import subprocess
@@ -172,6 +175,47 @@ def add_cited_works(app, doctree, docname):
         doctree += thebibliography("", *entries)
 
 
+_DOLLAR_RE = re.compile(r"(?<![\\$])\$([^$<>\n]+?)\$")
+
+
+def _html_formulas(raw) -> list[str]:
+    if raw.get("format") != "html" or "$" not in raw.astext():
+        return []
+    return ["$" + html.unescape(m.group(1)) + "$" for m in _DOLLAR_RE.finditer(raw.astext())]
+
+
+class MathInHtmlOutputs(SphinxPostTransform):
+    """HTML: ``$...$`` in an output's HTML (a table's header or cells) as imgmath SVG."""
+
+    default_priority = 400
+    formats = ("html",)
+
+    def run(self, **kwargs):
+        from types import SimpleNamespace
+
+        from sphinx.ext import imgmath
+
+        builder = self.app.builder
+        if getattr(builder, "math_renderer_name", None) != "imgmath":
+            return
+        up = "../" * self.env.docname.count("/")
+
+        def image(match):
+            tex = "$" + html.unescape(match.group(1)) + "$"
+            path, depth = imgmath.render_math(SimpleNamespace(builder=builder), tex,
+                                              config=self.config)
+            if path is None:
+                return match.group(0)
+            align = f' style="vertical-align: {-depth:d}px"' if depth is not None else ""
+            return (f'<img class="math" src="{up}{builder.imagedir}/math/{Path(path).name}"'
+                    f' alt="{html.escape(tex)}"{align}/>')
+
+        for raw in list(self.document.findall(nodes.raw)):
+            if _html_formulas(raw):
+                raw.replace_self(nodes.raw("", _DOLLAR_RE.sub(image, raw.astext()),
+                                           format="html"))
+
+
 def prerender_math(app, builder):
     """Every formula of the site as SVG in one LaTeX and one dvisvgm run (imgmath's names)."""
     if getattr(builder, "math_renderer_name", None) != "imgmath":
@@ -181,8 +225,11 @@ def prerender_math(app, builder):
     cfg, outdir = app.config, builder.outdir / builder.imagedir / "math"
     todo: dict[str, str] = {}
     for docname in sorted(builder.env.found_docs):
-        for node in builder.env.get_doctree(docname).findall(
-                lambda n: isinstance(n, (nodes.math, nodes.math_block))):
+        tree = builder.env.get_doctree(docname)
+        for math in [m for raw in tree.findall(nodes.raw) for m in _html_formulas(raw)]:
+            latex = imgmath.generate_latex_macro("svg", math, cfg, builder.confdir)
+            todo[sha1(latex.encode(), usedforsecurity=False).hexdigest() + ".svg"] = latex
+        for node in tree.findall(lambda n: isinstance(n, (nodes.math, nodes.math_block))):
             if isinstance(node, nodes.math):
                 math = "$" + node.astext() + "$"
             elif node.get("no-wrap", node.get("nowrap", False)):
@@ -254,6 +301,7 @@ def setup(app):
     app.add_post_transform(WideFormulas)
     app.add_directive("errata-table", ErrataTable)
     app.add_post_transform(HideInPrint)
+    app.add_post_transform(MathInHtmlOutputs)
     app.connect("doctree-resolved", add_cited_works)
     app.connect("write-started", prerender_math)
     return {"parallel_read_safe": True, "parallel_write_safe": True, "version": "1"}
