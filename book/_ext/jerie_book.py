@@ -60,7 +60,7 @@ def _math_or_text(text: str) -> nodes.Node:
 
 
 def _table(heads, rows, widths) -> nodes.table:
-    table = nodes.table(classes=["jerie-errata"])
+    table = nodes.table(classes=["jerie-errata", "colwidths-given"])
     group = nodes.tgroup(cols=len(heads))
     table += group
     group += [nodes.colspec(colwidth=w) for w in widths]
