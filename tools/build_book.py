@@ -12,8 +12,9 @@ runs them in order and times them:
 1. ``sphinx -b html``: myst-nb executes every notebook once (jupyter-cache), Sphinx writes
    the site to ``OUT/site/`` (``index.html``). The cache is kept in
    ``OUT/jupyter-cache/KEY``, KEY a hash of the code the notebooks import (jerie,
-   derivations, classroom) and of environment.txt: a changed notebook or changed code is
-   executed again, an unchanged one is not.
+   derivations, classroom), of book/ and tools/ and of environment.txt: a changed notebook
+   or changed code is executed again, an unchanged one is not. Sphinx's doctrees and output
+   are kept too while KEY holds (Sphinx rebuilds what changed), and wiped when it changes.
 2. ``sphinx -b latex`` from the same doctrees (no second execution): one .tex per notebook
    and the whole book, in ``OUT/latex/``.
 3. latexmk (with Sphinx's latexmkrc: xelatex) on each .tex, two at a time, and the PDFs
@@ -42,16 +43,19 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
 COMBINED = "jerie-handouts"
-CODE = ("jerie", "derivations", "classroom")
+CODE = ("jerie", "derivations", "classroom")  # what the notebooks import
+BOOK_CODE = ("book", "tools")  # what makes the pages of the executed notebooks
 MISSING_RE = re.compile(r"Missing character: There is no (.+?) \((U\+[0-9A-F]+)\) in font ([^!\n]*)")
 OVERFULL_RE = re.compile(r"Overfull \\hbox \(([0-9.]+)pt too wide\)[^\n]*lines? (\d+)")
 PAGES_RE = re.compile(r"Output written on .*?\((\d+) pages?")
 
 
-def code_key() -> str:
-    """A hash of the code the notebooks import and of the pinned environment."""
+def code_key(folders=CODE) -> str:
+    """A hash of the code in ``folders`` and of the pinned environment: what Sphinx's and
+    jupyter-cache's own checks of the sources do not see."""
     h = hashlib.sha1()
-    files = [p for d in CODE for p in sorted((REPO / d).rglob("*.py"))]
+    files = [p for d in folders for p in sorted((REPO / d).rglob("*.py"))
+             + sorted((REPO / d).rglob("*.sty")) if "notebooks" not in p.parts]
     for p in files + [REPO / "environment.txt"]:
         h.update(str(p.relative_to(REPO)).encode() + b"\0" + p.read_bytes())
     return h.hexdigest()[:12]
@@ -141,9 +145,14 @@ def main(argv=None) -> int:
         if not any(s[:2] == w.zfill(2) or s == w for s in stems):
             raise SystemExit(f"build_book: no notebook {w!r} in {book / 'notebooks'} "
                              f"(have: {', '.join(stems) or 'none'})")
-    for d in ("doctrees", "site", "latex", "handouts"):  # nothing stale
-        shutil.rmtree(out / d, ignore_errors=True)
     key = code_key()
+    pages_key = key + "-" + code_key(BOOK_CODE)
+    stamp = out / "doctrees" / "jerie-code-key"
+    if not stamp.exists() or stamp.read_text() != pages_key:  # nothing stale
+        for d in ("doctrees", "site", "latex"):
+            shutil.rmtree(out / d, ignore_errors=True)
+    if not only:
+        shutil.rmtree(out / "handouts", ignore_errors=True)
     cache = out / "jupyter-cache" / key
     for old in (out / "jupyter-cache").glob("*"):
         if old.name != key:
@@ -162,6 +171,7 @@ def main(argv=None) -> int:
             return 1
         if not only:
             timings["sphinx_latex"] = sphinx("latex", book, out, args.jobs, env)
+        stamp.write_text(pages_key)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
     texs = sorted((out / "latex").glob("*.tex"), key=lambda t: t.stem != COMBINED)
@@ -195,7 +205,8 @@ def main(argv=None) -> int:
         print(f"build_book: {r['pdf']:34s} {r['pages'] or '-':>4} pages {r['seconds']:6.1f} s")
     if not report["ok"]:
         return 1
-    print(f"build_book: done; {out / 'site' / 'index.html'} and {out / 'handouts'}/")
+    print(f"build_book: done; {'' if only else str(out / 'site' / 'index.html') + ' and '}"
+          f"{out / 'handouts'}/")
     return 0
 
 

@@ -46,17 +46,16 @@ HIDDEN_IN_PRINT = {"all": ("cell_code_source", "cell_code_output"),
                    "input+output": ("cell_code_source", "cell_code_output"),
                    "input": ("cell_code_source",), "output": ("cell_code_output",)}
 _PART = re.compile(r"([A-Za-z]+)_?(\d+)")
-_GREEK = {"omega", "phi", "kappa", "Omega", "Phi"}
+_GREEK = {"omega": "ω", "phi": "φ", "kappa": "κ", "Omega": "Ω", "Phi": "Φ"}
 
 
-def _math_or_text(text: str) -> nodes.Node:
-    """A formula's part name ("x", "v_4", "omega_1") as math; longer names as text."""
+def _part(text: str) -> list[nodes.Node]:
+    """A formula's part name as a person writes it: "v_4" as v with subscript 4, "omega_1" as
+    ω with subscript 1; other names as they are."""
     m = _PART.fullmatch(text)
-    if m or text in _GREEK or re.fullmatch(r"[A-Za-z]", text):
-        name, sub = m.groups() if m else (text, "")
-        tex = ("\\" + name if name in _GREEK else name) + (f"_{{{sub}}}" if sub else "")
-        return nodes.math(tex, tex)
-    return nodes.Text(text)
+    name, sub = m.groups() if m else (text, "")
+    out: list[nodes.Node] = [nodes.Text(_GREEK.get(name, name))]
+    return out + ([nodes.subscript(sub, sub)] if sub else [])
 
 
 def _table(heads, rows, widths) -> nodes.table:
@@ -90,16 +89,16 @@ class ErrataTable(SphinxDirective):
             + ", ".join(f"{counts[v]} {v}" for v in VERDICTS)
             + f". Every one was derived again when this page was built; the derivation "
             f"confirms the verdict for {held} of the {len(recs)}."))
-        rows = [[r["equation"], _math_or_text(r["part"]), r["verdict"]
+        rows = [[r["equation"], _part(r["part"]), r["verdict"]
                  + ("" if r["holds"] else " (not confirmed)"), r["checked"], r["reason"]]
                 for r in recs]
         main = _table(["Eq.", "Part", "Verdict", "What is checked", "Reason"], rows,
-                      [6, 7, 12, 35, 40])
+                      [8, 16, 13, 30, 33])
         wrong = [r for r in recs if r["verdict"] == "misprint"]
         misprints = _table(
             ["Eq.", "Part", "As printed", "Derived"],
-            [[r["equation"], _math_or_text(r["part"]), nodes.math(r["printed"], r["printed"]),
-              nodes.math(r["derived"], r["derived"])] for r in wrong], [6, 7, 43, 44])
+            [[r["equation"], _part(r["part"]), nodes.math(r["printed"], r["printed"]),
+              nodes.math(r["derived"], r["derived"])] for r in wrong], [8, 16, 38, 38])
         lead = nodes.paragraph("", f"The {len(wrong)} misprints, as printed and as derived:")
         return [summary, main, lead, misprints]
 
