@@ -45,7 +45,7 @@ REFERENCES = "references"
 HIDDEN_IN_PRINT = {"all": ("cell_code_source", "cell_code_output"),
                    "input+output": ("cell_code_source", "cell_code_output"),
                    "input": ("cell_code_source",), "output": ("cell_code_output",)}
-_PART = re.compile(r"([A-Za-z]+)_?(\d+)")
+_PART = re.compile(r"([A-Za-z]+)(?:_([A-Za-z0-9]+)|(\d+))")
 _GREEK = {"omega": "ω", "phi": "φ", "kappa": "κ", "Omega": "Ω", "Phi": "Φ"}
 
 
@@ -53,7 +53,7 @@ def _part(text: str) -> list[nodes.Node]:
     """A formula's part name as a person writes it: "v_4" as v with subscript 4, "omega_1" as
     ω with subscript 1; other names as they are."""
     m = _PART.fullmatch(text)
-    name, sub = m.groups() if m else (text, "")
+    name, sub = (m.group(1), m.group(2) or m.group(3)) if m else (text, "")
     out: list[nodes.Node] = [nodes.Text(_GREEK.get(name, name))]
     return out + ([nodes.subscript(sub, sub)] if sub else [])
 
