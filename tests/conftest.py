@@ -74,9 +74,9 @@ def execute_like_the_build(path, dest, extra_env=None, timeout=600):
     saved = dict(os.environ)
     try:
         with tempfile.TemporaryDirectory() as scratch:
+            env = build_module().kernel_environment(Path(scratch))
             os.environ.clear()
-            os.environ.update(build_module().kernel_environment(Path(scratch)))
-            os.environ.update(extra_env or {})
+            os.environ.update(env, **(extra_env or {}))
             result = single_nb_execution(nb, cwd=str(Path(path).parent), timeout=timeout,
                                          allow_errors=False)
     finally:
