@@ -25,8 +25,9 @@ test: venv system
 example: venv
 	$(PY) -m jerie sheet
 
+# the course book (book/, Sphinx + myst-nb): build/site/ and build/handouts/*.pdf
 handouts: venv system
-	$(PY) tools/build_handouts.py
+	$(PY) tools/build_book.py
 
 # JupyterLab on notebooks/ with the venv's kernel. The widget manager of notebooks 12 and 13
 # (@jupyter-widgets/jupyterlab-manager) comes prebuilt with the pinned jupyterlab_widgets:
