@@ -21,7 +21,7 @@ from jerie import io as jerie_io
 from jerie.io import read_control, read_pair, read_photos
 
 from conftest import run_jerie
-from test_bad_input_pair import (bad, good, jerie, same_numbers, with_field,  # noqa: F401
+from test_bad_input_pair import (bad, good, jerie, numbers, same_numbers, with_field,  # noqa: F401
                                  write)
 from test_bad_input_strip import files, truth  # noqa: F401
 
@@ -56,7 +56,8 @@ def test_pair_from_standard_input(good):
     piped = run_jerie("pair", "-", "--focal", 152, "--json", input=path.read_text())
     named = run_jerie("pair", path, "--focal", 152, "--json")
     assert (piped.returncode, piped.stderr) == (0, "")
-    assert json.loads(piped.stdout) == json.loads(named.stdout)
+    assert numbers(piped.stdout) == numbers(named.stdout)
+    assert json.loads(piped.stdout)["file"] == "<stdin>"
 
 
 def test_strip_photos_or_control_from_standard_input(files):
@@ -160,8 +161,7 @@ def test_excel_separator_line_and_empty_rows(capsys, tmp_path, good, first):
     assert read_pair(excel).lines.tolist() == [3, 4, 5, 6, 8, 9, 10, 11, 12]
     status, out, err = jerie(capsys, "pair", excel, "--focal", 152, "--json")
     assert (status, err) == (0, "")
-    assert json.loads(out) == json.loads(jerie(capsys, "pair", path, "--focal", 152,
-                                               "--json")[1])
+    assert numbers(out) == numbers(jerie(capsys, "pair", path, "--focal", 152, "--json")[1])
 
 
 @pytest.mark.parametrize("separator,kind", [(";", "semicolons"), ("\t", "tabs")])

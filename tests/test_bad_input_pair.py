@@ -121,8 +121,7 @@ def test_columns_in_another_case_are_accepted(capsys, tmp_path, good):
     same_numbers(read_pair(upper), read_pair(path))
     status, out, err = jerie(capsys, "pair", upper, "--focal", 152, "--json")
     assert (status, err) == (0, "")
-    assert json.loads(out) == json.loads(jerie(capsys, "pair", path, "--focal", 152,
-                                               "--json")[1])
+    assert numbers(out) == numbers(jerie(capsys, "pair", path, "--focal", 152, "--json")[1])
 
 
 def test_missing_columns(capsys, tmp_path):
