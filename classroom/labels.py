@@ -51,7 +51,7 @@ LABELS: dict[str, str] = {
     "X0": "X_0 (m)", "Y0": "Y_0 (m)", "Z0": "Z_0 (m)", "bx": "b_x (m)", "by": "b_y (m)",
     "bz": "b_z (m)", "h0": "h_0 (m)", "iterations": "approximations",
     "left": "left photograph", "right": "right photograph",
-    "transfer": "transfer points", "sigma0": "σ_0 (mm)",
+    "b_i, d": "b_i, d", "transfer": "transfer points", "sigma0": "σ_0 (mm)",
     "max_abs_p": "largest |p| (mm)",
     # notebook 09: the studies
     "relief": "relief (fraction of h)",

@@ -455,8 +455,8 @@ def reason(record, width=70):
 
 
 def reason_markdown(record_or_text):
-    """The verdict's reason with its formulas typeset, followed by its evidence (misprint),
-    what would decide it (undecided) or its test (deviation): Markdown with ``$...$`` math
+    """The verdict's reason with its formulas typeset, followed by its evidence (misprint) or
+    what would decide it (undecided): Markdown with ``$...$`` math
     (``Y - bz`` as $Y - b_z$, ``x(4) + f tan phi`` as $x^{(4)} + f \\tan\\varphi$). The
     transcription's own garbled text, quoted in the reason, is typeset the same way inside
     its quotation marks (‘κ ω’ is what the scan shows)."""
@@ -465,12 +465,10 @@ def reason_markdown(record_or_text):
     if not isinstance(record_or_text, dict):
         return formula_markup(record_or_text)
     out = [formula_markup(record_or_text["reason"])]
-    for key, head in (("evidence", "Evidence"), ("decide", "What would decide it"),
-                      ("test", "Test")):
+    for key, head in (("evidence", "Evidence"), ("decide", "What would decide it")):
         value = record_or_text.get(key)
         if value:
-            shown = f"`{value}`" if key == "test" else formula_markup(value)
-            out.append(f"*{head}:* {shown}")
+            out.append(f"{head}: {formula_markup(value)}")
     return "\n\n".join(out)
 
 

@@ -148,28 +148,61 @@ def _executed(book_build, path: Path):
     return nbformat.read(executed, as_version=4)
 
 
+INLINE_CODE_RE = re.compile(r"`([^`]+)`")
+
+
+def markdown_code(text) -> list[str]:
+    """The code of a markdown cell, which prints in the code face: inline spans, indented
+    blocks, and fenced blocks that are not directives (```{admonition} holds prose)."""
+    out, fence, prose = [], None, []
+    for line in text.splitlines():
+        stripped = line.strip()
+        if stripped.startswith("```"):
+            if fence is None:
+                fence = "directive" if stripped[3:].startswith("{") else "code"
+            elif stripped == "```":
+                fence = None
+            continue
+        if fence == "code" or (fence is None and line.startswith("    ") and stripped):
+            out.append(line)
+        else:
+            prose.append(line)
+    return out + INLINE_CODE_RE.findall("\n".join(prose))
+
+
 def printed_code(nb) -> str:
-    """The source of the code cells a handout prints (the tags say which)."""
-    return "\n".join(text for kind, text in shown_cells(nb) if kind == "code")
+    """What a handout prints as code: the code cells the tags let print, and the code of
+    its markdown cells (:func:`markdown_code`)."""
+    parts = []
+    for kind, text in shown_cells(nb):
+        parts += [text] if kind == "code" else markdown_code(text)
+    return "\n".join(parts)
 
 
-IDENTIFIER_RE = re.compile(r"(?<![\w/.])[A-Za-z][A-Za-z0-9]*_[A-Za-z0-9_]+(?![\w(])|"
+IDENTIFIER_RE = re.compile(r"(?<![\w/.])[A-Za-z][A-Za-z0-9]*_[A-Za-z0-9_]+(?![\w(]|'?!)|"
                            r"(?<![\w/.])[A-Za-z][A-Za-z0-9]*_[A-Za-z0-9_]*\(")
+"""A Python identifier with an underscore in text (not a path or a dotted name's tail, not a
+spreadsheet sheet reference such as ``Reduction_1!B4`` or ``'M1 Approximation_1'!B13``)."""
+CODE_NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9]*_[A-Za-z0-9_]*")
+"""The same names in printed code, counted wherever they stand (``sa.strip_accuracy(``)."""
+FILE_FORMAT_NAMES = {"x_left", "y_left", "x_right", "y_right"}
+"""The header of a ``jerie pair`` file (README, "Input files"): a person types these names,
+and the command line's messages quote them."""
 IMPORT_RE = re.compile(r"^\s*(import [A-Za-z_]|from [A-Za-z_.]+ import )", re.M)
 
 
 def identifiers_outside_code(pdf_text: str, code: str) -> dict[str, int]:
     """Identifiers with an underscore that the PDF shows more often than its printed code."""
-    def count(text):
+    def count(text, pattern):
         out: dict[str, int] = {}
-        for m in IDENTIFIER_RE.finditer(text):
+        for m in pattern.finditer(text):
             name = m.group(0).rstrip("(")
             out[name] = out.get(name, 0) + 1
         return out
 
-    in_code = count(code)
-    return {k: n - in_code.get(k, 0) for k, n in count(pdf_text).items()
-            if n > in_code.get(k, 0)}
+    in_code = count(code, CODE_NAME_RE)
+    return {k: n - in_code.get(k, 0) for k, n in count(pdf_text, IDENTIFIER_RE).items()
+            if n > in_code.get(k, 0) and k not in FILE_FORMAT_NAMES}
 
 
 def figure_cells(nb) -> tuple[int, int]:

@@ -162,27 +162,27 @@ def _latex_tables(nb):
 
 
 @pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
-def test_table_headers_and_captions_show_no_identifier(handout_build, path):
+def test_table_headers_and_captions_show_no_identifier(book_build, path):
     """Every header goes through classroom.labels: no escaped underscore (an identifier
     such as median_iterations) outside math, in any table header or caption."""
-    nb = _executed(handout_build, path)
+    nb = _executed(book_build, path)
     found = [(i, text) for i, caption, header, _ in _latex_tables(nb)
              for text in (caption, header) if "\\_" in _MATH.sub("", text)]
     assert not found, f"{path.name}: identifiers in table headers or captions: {found}"
 
 
 @pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
-def test_no_e_notation_in_tables(handout_build, path):
-    nb = _executed(handout_build, path)
+def test_no_e_notation_in_tables(book_build, path):
+    nb = _executed(book_build, path)
     found = [(i, row) for i, _, _, body in _latex_tables(nb) for row in body.splitlines()
              if re.search(r"\d[eE][-+]?\d", _MATH.sub("", row))]
     assert not found, f"{path.name}: e-notation in a table: {found}"
 
 
 @pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
-def test_every_glued_number_is_glued(handout_build, path):
+def test_every_glued_number_is_glued(book_build, path):
     """Each {glue:text}`NN-name` of the text is recorded by the executed notebook."""
-    nb = _executed(handout_build, path)
+    nb = _executed(book_build, path)
     used = {m for c in nb.cells if c.cell_type == "markdown"
             for m in re.findall(r"\{glue:\w+\}`([^`:]+)", c.source)}
     glued = {out.get("metadata", {}).get("scrapbook", {}).get("name") for _, _, out in
@@ -194,16 +194,16 @@ def test_every_glued_number_is_glued(handout_build, path):
 
 
 @pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
-def test_every_figure_output_has_its_caption(handout_build, path):
-    nb = _executed(handout_build, path)
+def test_every_figure_output_has_its_caption(book_build, path):
+    nb = _executed(book_build, path)
     uncaptioned = [i for i, cell, out in _outputs(nb) if "image/png" in out.get("data", {})
                    and not cell.metadata.get("mystnb", {}).get("figure", {}).get("caption")]
     assert not uncaptioned, f"{path.name}: figures without a caption in cells {uncaptioned}"
 
 
 @pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
-def test_printed_output_shows_no_python_repr(handout_build, path):
-    nb = _executed(handout_build, path)
+def test_printed_output_shows_no_python_repr(book_build, path):
+    nb = _executed(book_build, path)
     found = [(i, "".join(out.get("text", ""))[:80]) for i, _, out in _outputs(nb)
              if out.get("output_type") == "stream"
              and re.search(r"\{'|array\(|np\.float|<[\w.]+ object", "".join(out.get("text", "")))]

@@ -175,12 +175,19 @@ def add_cited_works(app, doctree, docname):
 
 
 _DOLLAR_RE = re.compile(r"(?<![\\$])\$([^$<>\n]+?)\$")
+_SPAN_RE = re.compile(r'<span class="math notranslate nohighlight">\\\((.+?)\\\)</span>')
+"""The inline math of :func:`classroom.display.html_with_math` (for MathJax in JupyterLab)."""
+
+
+def _html_text(raw) -> str:
+    """The HTML of an output with its MathJax spans written back as ``$...$``."""
+    return _SPAN_RE.sub(lambda m: "$" + m.group(1) + "$", raw.astext())
 
 
 def _html_formulas(raw) -> list[str]:
-    if raw.get("format") != "html" or "$" not in raw.astext():
+    if raw.get("format") != "html" or "$" not in _html_text(raw):
         return []
-    return ["$" + html.unescape(m.group(1)) + "$" for m in _DOLLAR_RE.finditer(raw.astext())]
+    return ["$" + html.unescape(m.group(1)) + "$" for m in _DOLLAR_RE.finditer(_html_text(raw))]
 
 
 class MathInHtmlOutputs(SphinxPostTransform):
@@ -211,7 +218,7 @@ class MathInHtmlOutputs(SphinxPostTransform):
 
         for raw in list(self.document.findall(nodes.raw)):
             if _html_formulas(raw):
-                raw.replace_self(nodes.raw("", _DOLLAR_RE.sub(image, raw.astext()),
+                raw.replace_self(nodes.raw("", _DOLLAR_RE.sub(image, _html_text(raw)),
                                            format="html"))
 
 
