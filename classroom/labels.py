@@ -366,18 +366,19 @@ def formula_markup(text: str) -> str:
     return "".join(out)
 
 
-_FORM_RE = re.compile(r"^M(\d+) ([A-Za-z]+)(?:_(\d+))?$")
+_FORM_RE = re.compile(r"^M(\d+) ([A-Za-z]+)(?:_(\d+))?( \(\d+\))?$")
 
 
 def form_title(name: str) -> str:
     """The short name of a computing form as a person writes it: ``"M1 Approximation_1"``
-    -> ``"Model 1, approximation 1"``, ``"M2 Transfer"`` -> ``"Model 2, transfer"``;
+    -> ``"Model 1, approximation 1"``, ``"M2 Transfer"`` -> ``"Model 2, transfer"``, ``"M1 Model (2)"`` (a form begun again) ->
+    ``"Model 1, model (2)"``;
     other names (``"Readings"``) unchanged."""
     m = _FORM_RE.match(name)
     if not m:
         return name
-    model, what, k = m.groups()
-    return f"Model {model}, {what.lower()}" + (f" {k}" if k else "")
+    model, what, k, again = m.groups()
+    return f"Model {model}, {what.lower()}" + (f" {k}" if k else "") + (again or "")
 
 
 def dms(radians: float, decimals: int = 1) -> str:

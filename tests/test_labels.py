@@ -47,6 +47,7 @@ def test_form_titles_read_as_written_by_hand():
     assert labels.form_title("M1 Approximation_1") == "Model 1, approximation 1"
     assert labels.form_title("M12 Reduction_3") == "Model 12, reduction 3"
     assert labels.form_title("M2 Transfer") == "Model 2, transfer"
+    assert labels.form_title("M1 Model (2)") == "Model 1, model (2)"
     assert labels.form_title("Readings") == "Readings"
 
 

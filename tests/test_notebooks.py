@@ -180,10 +180,23 @@ def test_no_e_notation_in_tables(book_build, path):
 
 
 @pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
+def _from_the_cache(book_build, path):
+    """The code cells as executed, with every output, from the build's jupyter-cache (the
+    copies in jupyter_execute/ lack the glue records, which myst-nb takes out)."""
+    from jupyter_cache import get_cache
+
+    root, _, log = book_build
+    caches = sorted((root / "jupyter-cache").glob("*"))
+    assert caches, f"no jupyter-cache in the build:\n{log}"
+    db = get_cache(str(caches[-1]))
+    record = db.match_cache_notebook(nbformat.read(path, as_version=4))
+    return db.get_cache_bundle(record.pk).nb
+
+
 def test_every_glued_number_is_glued(book_build, path):
     """Each {glue:text}`NN-name` of the text is recorded by the executed notebook."""
-    nb = _executed(book_build, path)
-    used = {m for c in nb.cells if c.cell_type == "markdown"
+    nb = _from_the_cache(book_build, path)          # the outputs (the cache keeps no prose)
+    used = {m for c in nbformat.read(path, as_version=4).cells if c.cell_type == "markdown"
             for m in re.findall(r"\{glue:\w+\}`([^`:]+)", c.source)}
     glued = {out.get("metadata", {}).get("scrapbook", {}).get("name") for _, _, out in
              _outputs(nb)}
