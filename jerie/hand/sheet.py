@@ -84,6 +84,11 @@ class Node:
         self.cell = None
         self.digits = digits        # ROUND(..., digits) around the formula (the desk's)
 
+    @staticmethod
+    def _number(other):
+        """``other`` (a node or a number) as a number of this kind of node, for comparing."""
+        return _value(other)
+
     # arithmetic, with the folding of exact zeros and ones that the code's literals make
     def _binary(self, other, op, reflected=False):
         if not (isinstance(other, Node) or _is_number(other)):
@@ -132,19 +137,19 @@ class Node:
         return Node(abs(self.value), "ABS", (self,))
 
     def __lt__(self, other):
-        return self.value < _value(other)
+        return self.value < self._number(other)
 
     def __le__(self, other):
-        return self.value <= _value(other)
+        return self.value <= self._number(other)
 
     def __gt__(self, other):
-        return self.value > _value(other)
+        return self.value > self._number(other)
 
     def __ge__(self, other):
-        return self.value >= _value(other)
+        return self.value >= self._number(other)
 
     def __eq__(self, other):
-        return isinstance(other, (Node, numbers.Number)) and self.value == _value(other)
+        return isinstance(other, (Node, numbers.Number)) and self.value == self._number(other)
 
     def __ne__(self, other):
         return not self.__eq__(other)
@@ -315,6 +320,10 @@ class DeskNode(Node):
 
     __slots__ = ()
 
+    @staticmethod
+    def _number(other):
+        return _decimal(other)
+
     def __init__(self, value, op, args=(), digits=None):
         self.value = value
         self.op = op
@@ -337,21 +346,6 @@ class DeskNode(Node):
     def __abs__(self):
         value, digits = _exactly(operator.abs, self.value)
         return DeskNode(value, "ABS", (self,), digits)
-
-    def __lt__(self, other):
-        return self.value < _decimal(other)
-
-    def __le__(self, other):
-        return self.value <= _decimal(other)
-
-    def __gt__(self, other):
-        return self.value > _decimal(other)
-
-    def __ge__(self, other):
-        return self.value >= _decimal(other)
-
-    def __eq__(self, other):
-        return isinstance(other, (Node, numbers.Number)) and self.value == _decimal(other)
 
     def __float__(self):
         return float(self.value)
