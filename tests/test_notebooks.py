@@ -179,7 +179,6 @@ def test_no_e_notation_in_tables(book_build, path):
     assert not found, f"{path.name}: e-notation in a table: {found}"
 
 
-@pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
 def _from_the_cache(book_build, path):
     """The code cells as executed, with every output, from the build's jupyter-cache (the
     copies in jupyter_execute/ lack the glue records, which myst-nb takes out)."""
@@ -193,6 +192,7 @@ def _from_the_cache(book_build, path):
     return db.get_cache_bundle(record.pk).nb
 
 
+@pytest.mark.parametrize("path", NUMBERED, ids=_ids(NUMBERED))
 def test_every_glued_number_is_glued(book_build, path):
     """Each {glue:text}`NN-name` of the text is recorded by the executed notebook."""
     nb = _from_the_cache(book_build, path)          # the outputs (the cache keeps no prose)
