@@ -7,7 +7,8 @@ relief):
    against a rigorous coplanarity solution with scipy.optimize.least_squares, at the same
    accuracy: for each accuracy level the scipy tolerance is the loosest of a ladder whose
    element errors are no larger than the general method's on the same pairs;
-2. the throughput of orienting 10,000 pairs at once along a batch axis.
+2. the throughput of orienting 10,000 pairs along a batch axis, in blocks of
+   ``jerie.pair.BLOCK`` models (the default) and, as its peer, all at once.
 
 Targets on the 2-core project machine: at least 10 times faster per pair than scipy, at
 least 100,000 pairs per second batched. Run: ``.venv/bin/python benchmarks/pair.py``.
@@ -21,6 +22,7 @@ import time
 import numpy as np
 from scipy.optimize import least_squares
 
+from jerie import pair as pair_module
 from jerie.pair import orient_pair
 from jerie.rigorous import coplanarity_residuals
 from jerie.settings import Settings
@@ -85,9 +87,17 @@ def main(argv=None):
     t_batch, result = best_time(lambda: orient_pair(batch.x, batch.y, batch.x_star,
                                                     batch.y_star, batch.f), args.repeat)
     e_batch = np.abs(result.elements.stack() - batch.elements.stack()).max()
-    print(f"\nBatched: {args.batch} pairs at once (tolerance 1e-4 mm): {t_batch:.3f} s, "
-          f"{args.batch / t_batch:,.0f} pairs per second; all converged: "
-          f"{bool(result.converged.all())}, largest element error {e_batch:.1e} rad")
+    print(f"\nBatched: {args.batch:,} pairs (tolerance 1e-4 mm), {pair_module.BLOCK:,} at a "
+          f"time: {t_batch:.3f} s, {args.batch / t_batch:,.0f} pairs per second; all "
+          f"converged: {bool(result.converged.all())}, largest element error {e_batch:.1e} rad")
+    block = pair_module.BLOCK
+    pair_module.BLOCK = args.batch                  # the peer: the whole batch at once
+    t_whole, _ = best_time(lambda: orient_pair(batch.x, batch.y, batch.x_star, batch.y_star,
+                                               batch.f), args.repeat)
+    pair_module.BLOCK = block
+    print(f"         the same {args.batch:,} all at once: {t_whole:.3f} s, "
+          f"{args.batch / t_whole:,.0f} pairs per second ({t_whole / t_batch:.2f} times the "
+          f"time in blocks)")
     print(f"\nTargets: >= 10x scipy per pair (measured {min(ratios):.1f}x to {max(ratios):.1f}x), "
           f">= 100,000 pairs/s batched (measured {args.batch / t_batch:,.0f})")
 

@@ -185,18 +185,33 @@ def normal_equations(x_reduced, y_reduced, b, p, f, weights=None):
 
     Returns (normal matrix, right-hand side, scale): the solution of the scaled system,
     divided by ``scale``, is the least-squares solution of (14). ``weights`` (optional,
-    the shape of ``p``) weight the equations.
+    the shape of ``p``) weight the equations. The columns of the design matrix are scaled
+    to unit length (the weighted length with ``weights``) before the products are summed
+    over the points (:meth:`jerie.parallax.Coefficients.rows`: for a batch the sums run
+    along whole rows of models).
     """
-    At = parallax_coefficients(x_reduced, y_reduced, b, f).transposed()
-    A = At.swapaxes(-1, -2)
-    if weights is not None:
-        At = At * np.asarray(weights, dtype=float)[..., None, :]
-    normal = At @ A
-    absolute = At @ np.asarray(p, dtype=float)[..., None]
-    scale = np.sqrt(normal.diagonal(0, -2, -1))[..., None]          # (..., 5, 1)
-    normal /= scale                                 # the rows and the columns, in place
-    normal /= scale.swapaxes(-1, -2)
-    return normal, absolute / scale, scale[..., 0]
+    coefficients = parallax_coefficients(x_reduced, y_reduced, b, f)
+    p = np.asarray(p, dtype=float)
+    w = None if weights is None else np.asarray(weights, dtype=float)
+    if p.ndim <= 1:                                     # one model: matrix products
+        At = coefficients.transposed()
+        A = At.swapaxes(-1, -2)
+        if w is not None:
+            At = At * w[..., None, :]
+        normal = At @ A
+        scale = np.sqrt(normal.diagonal(0, -2, -1))[..., None]      # (..., 5, 1)
+        normal /= scale                             # the rows and the columns, in place
+        normal /= scale.swapaxes(-1, -2)
+        return normal, (At @ p[..., None]) / scale, scale[..., 0]
+    rows = coefficients.rows()                          # (5, points) + batch
+    p = np.moveaxis(p, -1, 0)
+    weighted = rows if w is None else rows * np.moveaxis(w, -1, 0)
+    scale = np.sqrt(np.einsum("in...,in...->i...", weighted, rows))    # (5,) + batch
+    rows = rows / scale[:, None]
+    weighted = rows if w is None else weighted / scale[:, None]
+    normal = np.einsum("in...,jn...->...ij", weighted, rows)
+    absolute = np.einsum("in...,n...->...i", weighted, p)[..., None]
+    return normal, absolute, np.moveaxis(scale, 0, -1)
 
 
 RCOND = 1e-5

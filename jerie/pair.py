@@ -22,6 +22,7 @@ Choices where the paper is silent, and why (the tests prove them on noise-free p
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -47,6 +48,11 @@ DIVERGED_MM = 1000.0
 """A remaining y-parallax above this (mm) means the approximation has run away."""
 BAND = 0.01
 """Points within a band narrower than this share of their extent count as on one line."""
+BLOCK = 4096
+"""The most models of a batch oriented at once (float64): a larger batch is oriented a
+block at a time, so that the arrays of a block stay in the processor's cache and in memory
+that the allocator reuses (``benchmarks/pair.py`` measures a whole batch of 10,000 against
+its blocks)."""
 ZERO_MM = 1e-3
 """A base b_i or the distance d below this (mm, the reading unit of a stereocomparator) is
 zero: (15) and (18) divide by them."""
@@ -315,9 +321,16 @@ def remaining_parallaxes(y1, y):
 def add_increments(elements, delta, active):
     """The elements of the next approximation: the elements so far plus the increments,
     for the models of the batch still ``active`` (the others keep theirs)."""
-    if active.all():
+    if active is True or active.all():      # a single model (still active), or all
         return Elements(*(np.asarray(e + de) for e, de in zip(elements, delta)))
     return Elements(*(np.where(active, e + de, e) for e, de in zip(elements, delta)))
+
+
+def _models_inner(array):
+    """``array`` with the models of a batch next to each other in memory: a view with the
+    points along the last axis of an array with them along the first. numpy then runs an
+    operation of the reduction along whole rows of models instead of six points at a time."""
+    return np.moveaxis(np.ascontiguousarray(np.moveaxis(array, -1, 0)), 0, -1)
 
 
 def check_six_points(b_i, d):
@@ -370,13 +383,16 @@ def check_spread(x, y, x_star, y_star):
     picture: the general method's (14) cannot fix the five elements from them, and the
     approximation would run away (over relief the normal equations are not singular
     enough to say so)."""
-    try:                                # both pictures at once, along a leading axis
-        u, v = np.array((x, x_star), dtype=float), np.array((y, y_star), dtype=float)
-    except ValueError:                  # shapes differ: broadcast them first
-        x, y, x_star, y_star = np.broadcast_arrays(x, y, x_star, y_star)
-        u, v = np.array((x, x_star), dtype=float), np.array((y, y_star), dtype=float)
-    width, extent = line_band(u, v)
-    if not np.all((width >= ZERO_MM) & (width >= BAND * extent)):
+    if np.ndim(x_star) > 1:             # a batch: a picture at a time, as laid out in memory
+        bands = (line_band(x, y), line_band(x_star, y_star))
+    else:
+        try:                            # a single model: both pictures at once
+            u, v = np.array((x, x_star), dtype=float), np.array((y, y_star), dtype=float)
+        except ValueError:              # shapes differ: broadcast them first
+            x, y, x_star, y_star = np.broadcast_arrays(x, y, x_star, y_star)
+            u, v = np.array((x, x_star), dtype=float), np.array((y, y_star), dtype=float)
+        bands = (line_band(u, v),)
+    if not all(np.all((width >= ZERO_MM) & (width >= BAND * extent)) for width, extent in bands):
         raise GeometryError(degenerate_geometry(x, y, x_star, y_star))
 
 
@@ -467,7 +483,7 @@ def orient_pair(x, y, x_star, y_star, f, roles=None, settings=None) -> PairResul
     0.045047
     """
     settings = Settings() if settings is None else settings
-    method, tolerance = settings.method, settings.tolerance
+    method = settings.method
     arithmetic = arith.current()
     if not (callable(method) or method in METHODS):
         raise InputError(f"unknown method {method!r}: choose one of {', '.join(METHODS)}")
@@ -484,12 +500,24 @@ def orient_pair(x, y, x_star, y_star, f, roles=None, settings=None) -> PairResul
     floats = arithmetic.float_numbers
     if floats:       # 0-d arrays: numpy combines them with arrays faster than Python floats
         x, y, x_star, y_star, f = (np.asarray(a, dtype=float) for a in (x, y, x_star, y_star, f))
+    if (floats and math.prod(np.shape(x_star)[:-1]) > BLOCK and not settings.keep_steps
+            and not np.ndim(f)):
+        return _in_blocks(x, y, x_star, y_star, f, roles, settings)
+    return _approximations(x, y, x_star, y_star, f, roles, settings, floats)
+
+
+def _approximations(x, y, x_star, y_star, f, roles, settings, floats):
+    """The successive approximation of :func:`orient_pair`, its arguments checked."""
+    method, tolerance = settings.method, settings.tolerance
     batch = np.shape(x_star)[:-1]
+    if floats and batch:    # the points before the models in memory (views with them last)
+        x, y, x_star, y_star = (_models_inner(a) for a in (x, y, x_star, y_star))
     zero = np.asarray(x_star[..., 0] * 0)
     elements = Elements.zeros(zero)
-    active = np.ones(batch, dtype=bool)
-    converged = np.zeros(batch, dtype=bool)
-    iterations = np.zeros(batch, dtype=int)
+    # per model of a batch: arrays; a single model: Python's bool and int (much quicker)
+    active = np.ones(batch, dtype=bool) if batch else True
+    converged = np.zeros(batch, dtype=bool) if batch else False
+    iterations = np.zeros(batch, dtype=int) if batch else 0
     elements_history, largest_history, steps = [], [], []
     previous = None
     for iteration in range(settings.max_iterations + 1):
@@ -499,16 +527,20 @@ def orient_pair(x, y, x_star, y_star, f, roles=None, settings=None) -> PairResul
             reduction = reduce(x_star, y_star, x, *(e[..., None] if batch else e
                                                      for e in elements), f)
         p = remaining_parallaxes(reduction.y1, y)
-        largest = np.abs(p).max(axis=-1)
+        largest = np.maximum.reduce(np.abs(p), axis=-1)
         elements_history.append(elements)
         largest_history.append(largest)
-        if previous is not None:
-            change = np.abs(p - previous).max(axis=-1)
+        change = (np.inf if previous is None
+                  else np.maximum.reduce(np.abs(p - previous), axis=-1))
+        if batch:
             converged = converged | (active & (change <= tolerance))
-        active = active & ~converged & (largest <= DIVERGED_MM)   # NaN: runaway too
+            active = active & ~converged & (largest <= DIVERGED_MM)   # NaN: runaway too
+        else:
+            converged = converged or bool(active and change <= tolerance)
+            active = active and not converged and bool(largest <= DIVERGED_MM)
         if settings.keep_steps:
             steps.append(Step(elements, reduction, p))
-        if not active.any() or iteration == settings.max_iterations:
+        if not (active.any() if batch else active) or iteration == settings.max_iterations:
             break
         delta, intermediates = increments(method, x, reduction, p, f, roles, iteration == 0)
         if settings.keep_steps:
@@ -519,8 +551,50 @@ def orient_pair(x, y, x_star, y_star, f, roles=None, settings=None) -> PairResul
     limit = settings.max_parallax
     within = np.ones(batch, dtype=bool) if limit is None else largest <= limit
     return PairResult(elements=elements, parallaxes=p, reduction=reduction,
-                      converged=converged, iterations=iterations, method=method,
+                      converged=np.asarray(converged), iterations=np.asarray(iterations),
+                      method=method,
                       tolerance=tolerance, within_tolerance=np.asarray(within),
                       _elements_history=elements_history,
                       _max_parallax_history=largest_history, steps=steps,
                       inputs=(x, y, x_star, y_star, f) if floats else None, roles=roles)
+
+
+def _in_blocks(x, y, x_star, y_star, f, roles, settings):
+    """:func:`orient_pair` of a batch of more than :data:`BLOCK` models (float64): a block
+    of models at a time, the results joined into one.
+
+    Each model's approximation is its own, so the blocks give what the whole batch would.
+    A block that stops sooner than another carries its history on with its last entry,
+    as the whole batch would have: a model that has stopped keeps its elements, and their
+    reduction gives the same remaining y-parallaxes again.
+    """
+    batch = np.shape(x_star)[:-1]
+    flat = [np.broadcast_to(a, batch + np.shape(a)[-1:]).reshape(-1, np.shape(a)[-1])
+            for a in (x, y, x_star, y_star)]
+    parts = [_approximations(*(a[start:start + BLOCK] for a in flat), f, roles, settings,
+                             True)
+             for start in range(0, len(flat[2]), BLOCK)]
+
+    def joined(arrays):
+        return np.concatenate(arrays).reshape(batch + np.shape(arrays[0])[1:])
+
+    def history(name, index):
+        """Entry ``index`` of each block's history ``name`` (its last if it has fewer)."""
+        return [entries[min(index, len(entries) - 1)]
+                for entries in (getattr(part, name) for part in parts)]
+
+    length = max(len(part._elements_history) for part in parts)
+    return PairResult(
+        elements=Elements(*(joined([part.elements[k] for part in parts]) for k in range(5))),
+        parallaxes=joined([part.parallaxes for part in parts]),
+        reduction=Reduction(*(joined([part.reduction[k] for part in parts])
+                              for k in range(len(Reduction._fields)))),
+        converged=joined([part.converged for part in parts]),
+        iterations=joined([part.iterations for part in parts]),
+        method=settings.method, tolerance=settings.tolerance,
+        within_tolerance=joined([part.within_tolerance for part in parts]),
+        _elements_history=[Elements(*(joined([e[k] for e in history("_elements_history", i)])
+                                      for k in range(5))) for i in range(length)],
+        _max_parallax_history=[joined(history("_max_parallax_history", i))
+                               for i in range(length)],
+        inputs=(x, y, x_star, y_star, f), roles=roles)

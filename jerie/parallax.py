@@ -78,6 +78,18 @@ class Coefficients(NamedTuple):
             stacked = np.array(np.broadcast_arrays(*rows))
         return stacked if stacked.ndim == 2 else np.moveaxis(stacked, 0, -2)
 
+    def rows(self):
+        """The transposed design matrix with the points before the models: shape
+        (5, points) + batch, a row per element in :data:`ELEMENTS` order. A sum over the
+        points then runs along whole rows of models, which numpy does much faster for a
+        batch than sums of six numbers each."""
+        rows = (self.omega, self.phi, self.kappa, self.by_bx, self.bz_bx)
+        shape = np.broadcast_shapes(*(np.shape(row) for row in rows))
+        stacked = np.empty((5, shape[-1]) + shape[:-1])
+        for k, row in enumerate(rows):
+            stacked[k] = np.moveaxis(np.broadcast_to(row, shape), -1, 0)
+        return stacked
+
 
 def parallax_coefficients(x_star, y_star, b, f):
     """(14) the coefficients of kappa, phi, omega, bz/bx, by/bx at points (x*, y*).

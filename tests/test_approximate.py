@@ -149,9 +149,14 @@ def test_normal_equations_are_scaled_to_a_unit_diagonal():
         expected = np.linalg.lstsq(A[model], p[model], rcond=None)[0]
         np.testing.assert_allclose(solution[model], expected, rtol=1e-9)
         alone = normal_equations(x_star[model], y_star[model], b[model], p[model], F)
-        np.testing.assert_allclose(alone[0], normal[model], rtol=1e-15)
+        # a batch sums over the points along rows of models, a model alone by a matrix
+        # product: the same sums in another order (entries at most 1 in magnitude)
+        np.testing.assert_allclose(alone[0], normal[model], rtol=0, atol=1e-15)
+        np.testing.assert_allclose(alone[1], absolute[model], rtol=1e-14)
     np.testing.assert_allclose(Elements.from_array(solution).stack(), solution, rtol=0)
     uneven = parallax_coefficients(x_star, y_star[0], b[:, :1], F)     # shapes broadcast
     rows = np.broadcast_arrays(*(uneven.omega, uneven.phi, uneven.kappa, uneven.by_bx,
                                  uneven.bz_bx))
     np.testing.assert_array_equal(uneven.transposed(), np.stack(rows, axis=-2))
+    np.testing.assert_array_equal(np.moveaxis(uneven.rows(), (0, 1), (-2, -1)),
+                                  uneven.transposed())

@@ -5,6 +5,7 @@ import pytest
 
 from jerie.approximate import flat_terrain, least_squares, mountain_terrain
 from jerie.errors import GeometryError, InputError
+from jerie import pair as pair_module
 from jerie.pair import BAND, check_spread, line_band, orient_pair
 from jerie.parallax import Elements, parallax, six_point_coefficients
 from jerie.settings import Settings
@@ -40,6 +41,38 @@ def test_batch_equals_one_at_a_time():
                                    atol=1e-13)
         assert batch.iterations[m] == one.iterations
     assert len(batch.history) == sum(batch.iterations + 1)
+
+
+@pytest.mark.parametrize("method", ["general", "mountain"])
+def test_a_batch_in_blocks_gives_what_the_whole_batch_gives(monkeypatch, method):
+    """A batch of more than BLOCK models is oriented a block at a time: the elements,
+    iterations, parallaxes, reduction and history of the whole batch at once, also when
+    the blocks stop after different numbers of approximations and the batch has two
+    leading axes."""
+    pairs = synthetic_pair(seed=7, relief=0.2, n_models=12)
+    arrays = [a.reshape(3, 4, -1) for a in (pairs.x, pairs.y, pairs.x_star, pairs.y_star)]
+    settings = Settings(tolerance=1e-8, method=method)
+    whole = orient_pair(*arrays, pairs.f, roles=pairs.roles, settings=settings)
+    monkeypatch.setattr(pair_module, "BLOCK", 5)
+    blocks = orient_pair(*arrays, pairs.f, roles=pairs.roles, settings=settings)
+    last = whole.iterations.reshape(-1)
+    assert len({last[:5].max(), last[5:10].max(), last[10:].max()}) > 1
+    np.testing.assert_array_equal(blocks.iterations, whole.iterations)
+    np.testing.assert_array_equal(blocks.converged, whole.converged)
+    np.testing.assert_allclose(blocks.elements.stack(), whole.elements.stack(), rtol=0,
+                               atol=1e-15)
+    np.testing.assert_allclose(blocks.parallaxes, whole.parallaxes, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(blocks.reduction.x1, whole.reduction.x1, rtol=1e-15)
+    assert blocks.elements.omega.shape == (3, 4)
+    assert blocks.history.shape == whole.history.shape
+    for mine, theirs in zip(blocks._max_parallax_history, whole._max_parallax_history,
+                            strict=True):               # the last one decides `diverged`
+        np.testing.assert_allclose(mine, theirs, rtol=0, atol=1e-12)
+    for mine, theirs in zip(blocks._elements_history, whole._elements_history, strict=True):
+        np.testing.assert_allclose(Elements(*mine).stack(), Elements(*theirs).stack(),
+                                   rtol=0, atol=1e-15)
+    np.testing.assert_allclose(blocks.history.to_numpy(), whole.history.to_numpy(),
+                               rtol=0, atol=1e-12)
 
 
 def test_history_and_stopping_rule():
