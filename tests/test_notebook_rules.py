@@ -252,7 +252,17 @@ def test_a_try_it_box_and_exercises_that_say_when_they_need_a_kernel(path):
         assert "```{admonition} Try it in JupyterLab\n:class: tip" in text, path.name
     exercises = text.split("## Exercises", 1)[-1]
     if "## Exercises" in text and "`" in exercises:
-        assert "*(JupyterLab)*" in exercises, path.name
+        assert "*[JupyterLab]*" in exercises, path.name
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_an_exercise_title_has_no_parenthesis_of_its_own(path):
+    """sphinx-exercise prints a title in parentheses ("Exercise 5.4 (The pair made flat)"),
+    so a parenthesis in the title would nest: the kernel mark is in brackets,
+    "*[JupyterLab]*". An equation number, "(14)", is the paper's own notation."""
+    titles = re.findall(r"```\{exercise\}[ \t]*(.*)", _markdown(path))
+    nested = [t for t in titles if "(" in re.sub(r"\(\d+[a-e]?\)", "", t)]
+    assert not nested, (path.name, nested)
 
 
 def test_the_sympy_output_uses_the_glyphs_of_the_prose():

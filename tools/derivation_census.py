@@ -14,7 +14,7 @@ Counted from the stored notebooks (``notebooks/NN-name.ipynb``):
   (tests/test_notebook_derivations.py explains the mark), and the formulas whose result
   they hold (a step on the way, marked with a null result, counts as a cell only);
 - exercises and solutions: the ``{exercise}`` and ``{solution}`` directives of the
-  markdown, and how many exercises are marked "(JupyterLab)".
+  markdown, and how many exercises are marked "[JupyterLab]".
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ def census(path: Path) -> dict:
             "printed code lines": sum(map(lines, printed)),
             "derivation cells": len(derives), "formulas derived": len(formulas),
             "formulas": formulas, "exercises": len(exercises),
-            "JupyterLab exercises": sum("(JupyterLab)" in title for _, title in exercises),
+            "JupyterLab exercises": sum("[JupyterLab]" in title for _, title in exercises),
             "solutions": len(SOLUTION_RE.findall(markdown))}
 
 
