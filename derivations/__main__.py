@@ -5,30 +5,55 @@ count of records per verdict, the paper's formulas and claims apart from the pro
 additions, or with ``--json`` a JSON list of the records of
 :func:`derivations.errata.records`.  Exit status 0 when every record holds (a misprint
 found is a result, not a failure), 1 otherwise.
+
+The table is for a terminal: the records' ``$...$`` LaTeX printed as Unicode (ω, φ, x^(1)),
+the cells wrapped to the terminal's width (``COLUMNS``, 100 when there is no terminal).
+The JSON keeps the LaTeX.
 """
 import argparse
 import json
+import os
+import shutil
 import sys
+import textwrap
 import time
 
 from .errata import records, summary, verdict_label
+
+HEADS = ("eq.", "part", "checked", "verdict", "reason")
+WIDTHS = (9, 14, 26, 13)
+"""The widest the first four columns are wrapped to; the reason takes the rest, at least
+24 characters (in a narrow terminal the part and what was checked give way)."""
 
 
 def _verdict(r):
     return verdict_label(r) + ("" if r["holds"] else " FAILED")
 
 
-def _table(recs):
-    heads = ("eq.", "part", "checked", "verdict", "reason")
+def plain(text):
+    """``text`` with its LaTeX (``$\\omega$``, ``$x^{(1)}$``) as Unicode text (ω, x^(1))."""
+    from pylatexenc.latex2text import LatexNodes2Text      # imported here: for the table only
+
+    return " ".join(LatexNodes2Text(math_mode="text").latex_to_text(text).split())
+
+
+def table(recs, width=None):
+    """The errata table of ``recs``, its cells wrapped so that no line is wider than
+    ``width`` (default: the terminal's)."""
+    from tabulate import tabulate
+
+    width = width or shutil.get_terminal_size((100, 24)).columns
     rows = [(r["equation"], r["part"], r["checked"], _verdict(r), r["reason"] +
              (f" [{r['error']}]" if r["error"] else "")) for r in recs]
-    width = [max(len(h), *(len(row[i]) for row in rows)) for i, h in enumerate(heads[:4])]
-    def line(cells):
-        return "  ".join(c.ljust(w) for c, w in zip(cells[:4], width)) + "  " + cells[4]
-
-    out = [line(heads), line(["-" * w for w in width] + ["-" * 6])]
-    out += [line(row) for row in rows]
-    return "\n".join(out)
+    rows = [[plain(cell) for cell in row] for row in rows]
+    room = width - 2 * (len(HEADS) - 1)                 # two spaces between the columns
+    eq, part, checked, verdict = WIDTHS
+    reason = max(room - sum(WIDTHS), 24)
+    spare = room - reason - eq - verdict                # narrow: part and checked give way
+    part = max(8, spare * part // (part + checked))
+    checked = max(10, spare - part)
+    return tabulate(rows, HEADS, tablefmt="simple", disable_numparse=True,
+                    maxcolwidths=[eq, part, checked, verdict, reason])
 
 
 def main(argv=None):
@@ -43,13 +68,19 @@ def main(argv=None):
     if args.json:
         print(json.dumps(recs, indent=1, ensure_ascii=False))
     else:
-        print(_table(recs))
+        width = shutil.get_terminal_size((100, 24)).columns
+        print(table(recs, width))
         print()
-        print("The paper's formulas and claims: " + summary(recs, "paper"))
-        print("The project's additions: " + summary(recs, "project"))
-        print(f"{sum(not r['holds'] for r in recs)} records failed; {elapsed:.1f} s")
+        for line in ("The paper's formulas and claims: " + summary(recs, "paper"),
+                     "The project's additions: " + summary(recs, "project"),
+                     f"{sum(not r['holds'] for r in recs)} records failed; {elapsed:.1f} s"):
+            print(textwrap.fill(line, width, subsequent_indent="  "))
     return 0 if ok else 1
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except BrokenPipeError:             # the reader closed the pipe (`| head`): no traceback
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        sys.exit(0)
