@@ -71,7 +71,9 @@ lab: venv
 	$(VENV)/bin/jupyter lab --notebook-dir=notebooks $(if $(filter 0,$(shell id -u)),--allow-root)
 
 benchmarks: venv
-	for b in benchmarks/*.py; do $(PY) $$b || exit 1; done
+	for b in $(filter-out benchmarks/instructions.py,$(wildcard benchmarks/*.py)); do $(PY) $$b || exit 1; done
+	if command -v valgrind >/dev/null; then $(PY) benchmarks/instructions.py; \
+	else echo "benchmarks/instructions.py: not run, valgrind is not installed (apt-get install valgrind)"; fi
 
 clean:
 	rm -rf build
