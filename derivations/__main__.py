@@ -21,7 +21,7 @@ import time
 from .errata import records, summary, verdict_label
 
 HEADS = ("eq.", "part", "checked", "verdict", "reason")
-WIDTHS = (9, 14, 26, 13)
+WIDTHS = (10, 14, 26, 13)
 """The widest the first four columns are wrapped to; the reason takes the rest, at least
 24 characters (in a narrow terminal the part and what was checked give way)."""
 
