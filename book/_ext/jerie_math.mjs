@@ -20,6 +20,7 @@ import {pathToFileURL} from "node:url";
 const modules = process.argv[2];
 const files = readFileSync(0, "utf-8").split("\n").filter((line) => line.trim());
 const {init} = await import(pathToFileURL(`${modules}/mathjax/node-main.mjs`).href);
+const {default: postcss} = await import(pathToFileURL(`${modules}/postcss/lib/postcss.mjs`).href);
 const MathJax = await init({
   loader: {load: ["input/tex", "output/svg", "a11y/assistive-mml"]},
   tex: {packages: {"[+]": ["ams"]}, formatError: (jax, error) => { throw error; }},
@@ -192,34 +193,26 @@ async function draw(tex, display, file) {
 // The rules of MathJax's stylesheet that may apply to ``page``: those with a selector whose
 // MathJax elements and attributes (mjx-break, [data-sre-...]) are all in the page, and the
 // font of the line breaks where there are any (MathJax's stylesheet serves every feature of
-// its scripts: the menus, the explorer, errors, line breaking)
+// its scripts: the menus, the explorer, errors, line breaking). Parsed by postcss.
 function usedRules(css, page) {
   const present = (selector) => [...selector.matchAll(/\b(mjx-[a-z-]+|foreignObject)\b/g)]
     .every((m) => page.includes(`<${m[1]}`))
     && [...selector.matchAll(/\[([\w-]+)/g)].every((m) => page.includes(` ${m[1]}=`));
-  const rules = [];
-  let at = 0;
-  while (at < css.length) {
-    const open = css.indexOf("{", at);
-    if (open < 0) break;
-    let depth = 0, end = open;
-    for (; end < css.length; end++) {
-      depth += css[end] === "{" ? 1 : css[end] === "}" ? -1 : 0;
-      if (!depth) break;
+  const keep = (container) => container.each((node) => {
+    if (node.type === "comment") {
+      node.remove();
+    } else if (node.type === "atrule" && node.name === "media") {
+      keep(node);
+      if (!node.nodes.length) node.remove();
+    } else if (node.type === "atrule" && node.name === "font-face") {
+      if (!page.includes("<mjx-break")) node.remove();
+    } else if (node.type === "rule" && !node.selectors.some(present)) {
+      node.remove();
     }
-    const prelude = css.slice(at, open).replace(/\/\*[\s\S]*?\*\//g, "").trim();
-    const block = css.slice(open + 1, end);
-    at = end + 1;
-    if (prelude.startsWith("@media")) {
-      const inner = usedRules(block, page);
-      if (inner) rules.push(`${prelude} {\n${inner}}`);
-    } else if (prelude.startsWith("@font-face")) {
-      if (page.includes("<mjx-break")) rules.push(`${prelude} {${block}}`);
-    } else if (prelude.split(",").some(present)) {
-      rules.push(`${prelude} {${block}}`);
-    }
-  }
-  return rules.join("\n");
+  });
+  const root = postcss.parse(css);
+  keep(root);
+  return root.toString();
 }
 
 async function replaceAsync(text, pattern, replacer) {
