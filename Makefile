@@ -72,8 +72,9 @@ lab: venv
 
 benchmarks: venv
 	for b in $(filter-out benchmarks/instructions.py,$(wildcard benchmarks/*.py)); do $(PY) $$b || exit 1; done
-	if command -v valgrind >/dev/null; then $(PY) benchmarks/instructions.py; \
-	else echo "benchmarks/instructions.py: not run, valgrind is not installed (apt-get install valgrind)"; fi
+	if command -v valgrind >/dev/null && command -v setarch >/dev/null; then \
+	  $(PY) benchmarks/instructions.py; else echo "benchmarks/instructions.py: not run;" \
+	  "valgrind and setarch are needed (Debian: apt-get install valgrind util-linux)"; fi
 
 clean:
 	rm -rf build

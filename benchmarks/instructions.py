@@ -64,6 +64,7 @@ WORK = {
     "least squares of (14)": ("", "least_squares(r.x1, r.y1, b, p, f)", 1),
     "six times six numbers": ("", "x * y", 1),
 }
+NEEDED = "valgrind and setarch are needed (Debian: apt-get install valgrind util-linux)"
 REPEAT = 200
 """The calls of a part of an approximation counted at a time (a pair: its work once)."""
 
@@ -101,8 +102,9 @@ def approximations(code):
               "    s = Settings(tolerance=float(t))\n"
               "    print(np.mean([int(orient_pair(q.x, q.y, q.x_star, q.y_star, q.f, "
               "settings=s).iterations) for q in pairs]))").format(t=TOLERANCES)
-    out = subprocess.run([sys.executable, "-c", script], env=dict(os.environ,
-                         PYTHONPATH=str(code)), capture_output=True, text=True, check=True)
+    out = subprocess.run([sys.executable, "-P", "-c", script],    # -P: the code of PYTHONPATH
+                         env=dict(os.environ, PYTHONPATH=str(code)), capture_output=True,
+                         text=True, check=True)
     return dict(zip(TOLERANCES, map(float, out.stdout.split())))
 
 
@@ -115,18 +117,19 @@ def main(argv=None):
     if args.child:
         return child(args.child[0], int(args.child[1]))
     if not shutil.which("valgrind") or not shutil.which("setarch"):
-        sys.exit("benchmarks/instructions.py: valgrind and setarch are needed "
-                 "(Debian: apt install valgrind util-linux)")
+        sys.exit(f"benchmarks/instructions.py: {NEEDED}")
     with ThreadPoolExecutor(max_workers=os.cpu_count() or 1) as pool:
         counts = dict(zip(WORK, pool.map(lambda name: per_unit(name, args.code), WORK)))
     steps = approximations(args.code)
     print(f"Instructions counted by valgrind, code of {args.code}:")
-    for t in TOLERANCES:
-        print(f"  one pair at a time, tolerance {t:>5} mm: {counts[f'pair {t}']:>11,.0f} "
-              f"a pair ({steps[t]:.2f} increments a pair)")
-    print(f"  a batch of {BATCH:,} pairs at once:        {counts['batch']:>11,.0f} a pair")
-    for name in ("reduction (8)-(13)", "least squares of (14)", "six times six numbers"):
-        print(f"  one {name + ':':<31} {counts[name]:>11,.0f}")
+    rows = [(f"one pair at a time, tolerance {t} mm", counts[f"pair {t}"],
+             f"a pair ({steps[t]:.2f} increments a pair)") for t in TOLERANCES]
+    rows.append((f"a batch of {BATCH:,} pairs at once", counts["batch"], "a pair"))
+    rows += [(f"one {name}", counts[name], "") for name in
+             ("reduction (8)-(13)", "least squares of (14)", "six times six numbers")]
+    width = max(len(label) for label, _, _ in rows)
+    for label, value, unit in rows:
+        print(f"  {label + ':':<{width + 1}} {value:>11,.0f} {unit}".rstrip())
 
 
 if __name__ == "__main__":

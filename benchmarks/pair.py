@@ -87,17 +87,20 @@ def main(argv=None):
     t_batch, result = best_time(lambda: orient_pair(batch.x, batch.y, batch.x_star,
                                                     batch.y_star, batch.f), args.repeat)
     e_batch = np.abs(result.elements.stack() - batch.elements.stack()).max()
-    print(f"\nBatched: {args.batch:,} pairs (tolerance 1e-4 mm), {pair_module.BLOCK:,} at a "
-          f"time: {t_batch:.3f} s, {args.batch / t_batch:,.0f} pairs per second; all "
-          f"converged: {bool(result.converged.all())}, largest element error {e_batch:.1e} rad")
-    block = pair_module.BLOCK
-    pair_module.BLOCK = args.batch                  # the peer: the whole batch at once
-    t_whole, _ = best_time(lambda: orient_pair(batch.x, batch.y, batch.x_star, batch.y_star,
-                                               batch.f), args.repeat)
-    pair_module.BLOCK = block
-    print(f"         the same {args.batch:,} all at once: {t_whole:.3f} s, "
-          f"{args.batch / t_whole:,.0f} pairs per second ({t_whole / t_batch:.2f} times the "
-          f"time in blocks)")
+    blocks = (f"{pair_module.BLOCK:,} at a time" if args.batch > pair_module.BLOCK
+              else "at once (no more than a block)")
+    print(f"\nBatched: {args.batch:,} pairs (tolerance 1e-4 mm), {blocks}: {t_batch:.3f} s, "
+          f"{args.batch / t_batch:,.0f} pairs per second; all converged: "
+          f"{bool(result.converged.all())}, largest element error {e_batch:.1e} rad")
+    if args.batch > pair_module.BLOCK:
+        block = pair_module.BLOCK
+        pair_module.BLOCK = args.batch              # the peer: the whole batch at once
+        t_whole, _ = best_time(lambda: orient_pair(batch.x, batch.y, batch.x_star,
+                                                   batch.y_star, batch.f), args.repeat)
+        pair_module.BLOCK = block
+        print(f"         the same {args.batch:,} all at once: {t_whole:.3f} s, "
+              f"{args.batch / t_whole:,.0f} pairs per second ({t_whole / t_batch:.2f} times "
+              f"the time in blocks)")
     print(f"\nTargets: >= 10x scipy per pair (measured {min(ratios):.1f}x to {max(ratios):.1f}x), "
           f">= 100,000 pairs/s batched (measured {args.batch / t_batch:,.0f})")
 

@@ -204,8 +204,8 @@ def normal_equations(x_reduced, y_reduced, b, p, f, weights=None):
         normal /= scale.swapaxes(-1, -2)
         return normal, (At @ p[..., None]) / scale, scale[..., 0]
     rows = coefficients.rows()                          # (5, points) + batch
+    weighted = rows if w is None else rows * np.moveaxis(np.broadcast_to(w, p.shape), -1, 0)
     p = np.moveaxis(p, -1, 0)
-    weighted = rows if w is None else rows * np.moveaxis(w, -1, 0)
     scale = np.sqrt(np.einsum("in...,in...->i...", weighted, rows))    # (5,) + batch
     rows = rows / scale[:, None]
     weighted = rows if w is None else weighted / scale[:, None]

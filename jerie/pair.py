@@ -51,8 +51,9 @@ BAND = 0.01
 BLOCK = 4096
 """The most models of a batch oriented at once (float64): a larger batch is oriented a
 block at a time, so that the arrays of a block stay in the processor's cache and in memory
-that the allocator reuses (``benchmarks/pair.py`` measures a whole batch of 10,000 against
-its blocks)."""
+that the allocator reuses (``benchmarks/pair.py --batch N`` measures a whole batch against
+its blocks). Not when every approximation is kept (``keep_steps``) or f differs between
+the models: those run whole."""
 ZERO_MM = 1e-3
 """A base b_i or the distance d below this (mm, the reading unit of a stereocomparator) is
 zero: (15) and (18) divide by them."""
@@ -383,7 +384,8 @@ def check_spread(x, y, x_star, y_star):
     picture: the general method's (14) cannot fix the five elements from them, and the
     approximation would run away (over relief the normal equations are not singular
     enough to say so)."""
-    if np.ndim(x_star) > 1:             # a batch: a picture at a time, as laid out in memory
+    if max(np.ndim(x), np.ndim(x_star)) > 1:    # a batch: a picture at a time, as laid out
+        x, y, x_star, y_star = np.broadcast_arrays(x, y, x_star, y_star)     # in memory
         bands = (line_band(x, y), line_band(x_star, y_star))
     else:
         try:                            # a single model: both pictures at once

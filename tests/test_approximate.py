@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
-from jerie.approximate import (RCOND, check_geometry, flat_terrain_from_bases, mountain_terrain,
-                               normal_equations, omega_coefficients, omega_from_both_halves,
-                               other_elements, six_point_least_squares, weighted_quotients)
+from jerie.approximate import (RCOND, check_geometry, flat_terrain_from_bases, least_squares,
+                               mountain_terrain, normal_equations, omega_coefficients,
+                               omega_from_both_halves, other_elements, six_point_least_squares,
+                               weighted_quotients)
 from jerie.errors import GeometryError
 from jerie.parallax import Elements, parallax_coefficients, six_point_coefficients
 from jerie.settings import Settings
@@ -132,6 +133,22 @@ def test_check_geometry_of_a_batch_decides_as_the_eigenvalues_of_each_model():
             else:
                 check_geometry(alone)
     check_geometry(np.stack(well).reshape(4, 5, 5, 5))                # any leading axes
+
+
+@pytest.mark.parametrize("n_models", [4, 9])
+def test_weights_shared_by_a_batch_weight_each_model(n_models):
+    """Weights of the points alone (one row) weight every model of a batch, as they weight
+    the model alone (9 models of 9 points: the batch axis as long as the points')."""
+    rng = np.random.default_rng(5)
+    x_star, y_star = rng.uniform(-90, 90, (2, n_models, 9))
+    b = rng.uniform(70, 95, (n_models, 9))
+    p = rng.normal(scale=0.05, size=(n_models, 9))
+    weights = rng.uniform(0.5, 2, 9)
+    batch = least_squares(x_star, y_star, b, p, F, weights=weights).stack()
+    for model in range(n_models):
+        alone = least_squares(x_star[model], y_star[model], b[model], p[model], F,
+                              weights=weights).stack()
+        np.testing.assert_allclose(batch[model], alone, rtol=1e-12, atol=1e-15)
 
 
 def test_normal_equations_are_scaled_to_a_unit_diagonal():

@@ -73,14 +73,15 @@ def test_table_report(recs_in_process):
     """Every record in the table, in Unicode, within the width (tests/test_derivations_table.py
     tests the table itself on a few records)."""
     from derivations import __main__ as main
-    out = main.table(list(recs_in_process.values()), 100)
-    lines = out.splitlines()
-    assert lines[0].split()[:4] == ["eq.", "part", "checked", "verdict"]
-    # a record's first line names its equation; the lines its cells wrap to leave it blank
-    width = main.WIDTHS[0]
-    assert sum(not line[:width].isspace() for line in lines) == len(recs_in_process) + 2
-    assert "FAILED" not in out and "$" not in out
-    assert max(map(len, lines)) <= 100
+    for width in (main.MIN_WIDTH, 80, 100):
+        out = main.table(list(recs_in_process.values()), width)
+        lines = out.splitlines()
+        assert lines[0].split()[:4] == ["eq.", "part", "checked", "verdict"]
+        # a record's first line names its equation; the lines its cells wrap to leave it blank
+        eq = main.WIDTHS[0]
+        assert sum(not line[:eq].isspace() for line in lines) == len(recs_in_process) + 2
+        assert "FAILED" not in out and "$" not in out
+        assert max(map(len, lines)) <= width
 
 
 def test_main_exit_status_0(monkeypatch, capsys):

@@ -132,6 +132,23 @@ def test_degenerate_geometry_is_an_error():
                     settings=Settings(method="mountain"))
 
 
+@pytest.mark.parametrize("picture", ["left", "right"])
+def test_a_model_of_a_batch_on_a_line_is_named_as_such(picture, monkeypatch):
+    """One model of a batch with its points on a straight line: the batch's GeometryError,
+    also when the preceding picture's points are shared by every model (one row), whole or
+    in blocks."""
+    pairs = synthetic_pair(seed=7, relief=0.2, n_models=12, extra_points=2)
+    x, y, y_star = pairs.x[0], pairs.y[0].copy(), pairs.y_star.copy()
+    if picture == "left":
+        y = 0.5 * x + 1.0
+    else:
+        y_star[3] = 0.5 * pairs.x_star[3] + 1.0
+    for block in (pair_module.BLOCK, 5):
+        monkeypatch.setattr(pair_module, "BLOCK", block)
+        with pytest.raises(GeometryError, match="a model of the batch"):
+            orient_pair(x, y, pairs.x_star, y_star, pairs.f)
+
+
 def test_any_float64_arithmetic_runs_the_general_method():
     """The formulas ask the arithmetic what it can do, not which one it is: a Float64 of
     one's own runs the general method and keeps the readings for the precision."""
