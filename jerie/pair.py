@@ -51,9 +51,9 @@ BAND = 0.01
 BLOCK = 4096
 """The most models of a batch oriented at once (float64): a larger batch is oriented a
 block at a time, so that the arrays of a block stay in the processor's cache and in memory
-that the allocator reuses (``benchmarks/pair.py --batch N`` measures a whole batch against
-its blocks). Not when every approximation is kept (``keep_steps``) or f differs between
-the models: those run whole."""
+that the allocator reuses (``benchmarks/pair.py`` measures a whole batch against its
+blocks). Not when every approximation is kept (``keep_steps``) or f differs between the
+models: those run whole."""
 ZERO_MM = 1e-3
 """A base b_i or the distance d below this (mm, the reading unit of a stereocomparator) is
 zero: (15) and (18) divide by them."""
