@@ -193,7 +193,7 @@ def normal_equations(x_reduced, y_reduced, b, p, f, weights=None):
     coefficients = parallax_coefficients(x_reduced, y_reduced, b, f)
     p = np.asarray(p, dtype=float)
     w = None if weights is None else np.asarray(weights, dtype=float)
-    if p.ndim <= 1:                                     # one model: matrix products
+    if p.ndim <= 1:                 # one model: matrix products (quicker than einsum for one)
         At = coefficients.transposed()
         A = At.swapaxes(-1, -2)
         if w is not None:

@@ -322,7 +322,7 @@ def remaining_parallaxes(y1, y):
 def add_increments(elements, delta, active):
     """The elements of the next approximation: the elements so far plus the increments,
     for the models of the batch still ``active`` (the others keep theirs)."""
-    if active is True or active.all():      # a single model (still active), or all
+    if active.all():
         return Elements(*(np.asarray(e + de) for e, de in zip(elements, delta)))
     return Elements(*(np.where(active, e + de, e) for e, de in zip(elements, delta)))
 
@@ -384,18 +384,11 @@ def check_spread(x, y, x_star, y_star):
     picture: the general method's (14) cannot fix the five elements from them, and the
     approximation would run away (over relief the normal equations are not singular
     enough to say so)."""
-    if max(np.ndim(x), np.ndim(x_star)) > 1:    # a batch: a picture at a time, as laid out
-        x, y, x_star, y_star = np.broadcast_arrays(x, y, x_star, y_star)     # in memory
-        bands = (line_band(x, y), line_band(x_star, y_star))
-    else:
-        try:                            # a single model: both pictures at once
-            u, v = np.array((x, x_star), dtype=float), np.array((y, y_star), dtype=float)
-        except ValueError:              # shapes differ: broadcast them first
-            x, y, x_star, y_star = np.broadcast_arrays(x, y, x_star, y_star)
-            u, v = np.array((x, x_star), dtype=float), np.array((y, y_star), dtype=float)
-        bands = (line_band(u, v),)
-    if not all(np.all((width >= ZERO_MM) & (width >= BAND * extent)) for width, extent in bands):
-        raise GeometryError(degenerate_geometry(x, y, x_star, y_star))
+    x, y, x_star, y_star = np.broadcast_arrays(x, y, x_star, y_star)
+    for u, v in ((x, y), (x_star, y_star)):     # a picture at a time, as laid out in memory
+        width, extent = line_band(u, v)
+        if not np.all((width >= ZERO_MM) & (width >= BAND * extent)):
+            raise GeometryError(degenerate_geometry(x, y, x_star, y_star))
 
 
 def degenerate_geometry(x, y, x_star, y_star):
@@ -516,10 +509,9 @@ def _approximations(x, y, x_star, y_star, f, roles, settings, floats):
         x, y, x_star, y_star = (_models_inner(a) for a in (x, y, x_star, y_star))
     zero = np.asarray(x_star[..., 0] * 0)
     elements = Elements.zeros(zero)
-    # per model of a batch: arrays; a single model: Python's bool and int (much quicker)
-    active = np.ones(batch, dtype=bool) if batch else True
-    converged = np.zeros(batch, dtype=bool) if batch else False
-    iterations = np.zeros(batch, dtype=int) if batch else 0
+    active = np.ones(batch, dtype=bool)
+    converged = np.zeros(batch, dtype=bool)
+    iterations = np.zeros(batch, dtype=int)
     elements_history, largest_history, steps = [], [], []
     previous = None
     for iteration in range(settings.max_iterations + 1):
@@ -529,20 +521,16 @@ def _approximations(x, y, x_star, y_star, f, roles, settings, floats):
             reduction = reduce(x_star, y_star, x, *(e[..., None] if batch else e
                                                      for e in elements), f)
         p = remaining_parallaxes(reduction.y1, y)
-        largest = np.maximum.reduce(np.abs(p), axis=-1)
+        largest = np.abs(p).max(axis=-1)
         elements_history.append(elements)
         largest_history.append(largest)
-        change = (np.inf if previous is None
-                  else np.maximum.reduce(np.abs(p - previous), axis=-1))
-        if batch:
+        if previous is not None:
+            change = np.abs(p - previous).max(axis=-1)
             converged = converged | (active & (change <= tolerance))
-            active = active & ~converged & (largest <= DIVERGED_MM)   # NaN: runaway too
-        else:
-            converged = converged or bool(active and change <= tolerance)
-            active = active and not converged and bool(largest <= DIVERGED_MM)
+        active = active & ~converged & (largest <= DIVERGED_MM)   # NaN: runaway too
         if settings.keep_steps:
             steps.append(Step(elements, reduction, p))
-        if not (active.any() if batch else active) or iteration == settings.max_iterations:
+        if not active.any() or iteration == settings.max_iterations:
             break
         delta, intermediates = increments(method, x, reduction, p, f, roles, iteration == 0)
         if settings.keep_steps:
@@ -553,8 +541,7 @@ def _approximations(x, y, x_star, y_star, f, roles, settings, floats):
     limit = settings.max_parallax
     within = np.ones(batch, dtype=bool) if limit is None else largest <= limit
     return PairResult(elements=elements, parallaxes=p, reduction=reduction,
-                      converged=np.asarray(converged), iterations=np.asarray(iterations),
-                      method=method,
+                      converged=converged, iterations=iterations, method=method,
                       tolerance=tolerance, within_tolerance=np.asarray(within),
                       _elements_history=elements_history,
                       _max_parallax_history=largest_history, steps=steps,

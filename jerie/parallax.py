@@ -64,6 +64,11 @@ class Coefficients(NamedTuple):
     bz_bx: object
     by_bx: object
 
+    def in_order(self):
+        """The five coefficients in :data:`ELEMENTS` order (the paper's order of terms is
+        the fields')."""
+        return (self.omega, self.phi, self.kappa, self.by_bx, self.bz_bx)
+
     def matrix(self):
         """Design matrix, shape points.shape + (5,), columns in :data:`ELEMENTS` order."""
         return np.swapaxes(self.transposed(), -1, -2)
@@ -71,7 +76,7 @@ class Coefficients(NamedTuple):
     def transposed(self):
         """The transposed design matrix, shape batch + (5, points) (for a batch a view of
         an array with the five rows along its first axis)."""
-        rows = (self.omega, self.phi, self.kappa, self.by_bx, self.bz_bx)
+        rows = self.in_order()
         try:
             stacked = np.array(rows)
         except ValueError:                      # shapes differ: broadcast them first
@@ -83,7 +88,7 @@ class Coefficients(NamedTuple):
         (5, points) + batch, a row per element in :data:`ELEMENTS` order. A sum over the
         points then runs along whole rows of models, which numpy does much faster for a
         batch than sums of six numbers each."""
-        rows = (self.omega, self.phi, self.kappa, self.by_bx, self.bz_bx)
+        rows = self.in_order()
         shape = np.broadcast_shapes(*(np.shape(row) for row in rows))
         stacked = np.empty((5, shape[-1]) + shape[:-1])
         for k, row in enumerate(rows):
