@@ -7,7 +7,10 @@
   and the remaining y-parallaxes within the required tolerance of section 12,
   ``max_parallax``: here 1e-6 mm, as noise-free readings allow), the elements are the true
   ones; otherwise it says so (not accepted, or a GeometryError for points that do not
-  determine the elements), and the command line exits with 3 (or 2).
+  determine the elements), and the command line exits with 3 (or 2). On a nearly
+  degenerate geometry (five points on one line and two beside it) other elements can fit
+  the readings as exactly: the assessment refuses that geometry as too imprecise
+  (exit status 2), and the test requires it to.
 
 Found by these tests (see :func:`test_known_false_fixed_point`): with exactly six points,
 one reading more than the five unknowns, the successive approximation of section 12 can
@@ -28,7 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import assume, event, given, settings
+from hypothesis import assume, event, example, given, settings
 from hypothesis import strategies as st
 
 from jerie.errors import GeometryError
@@ -119,19 +122,35 @@ REQUIRED_MM = 1e-6
 
 def assert_recovered_or_reported(result, elements, tolerance):
     """Not accepted (reported: exit status 3 on the command line), or the true elements
-    with remaining y-parallaxes at the tolerance."""
+    with remaining y-parallaxes at the tolerance, or other elements that fit the readings
+    as well on a geometry the assessment refuses (weak, or too imprecise for the reading
+    accuracy: exit status 2)."""
     if not bool(result.converged):
         return "not converged"
     if not bool(result.accepted):
         return "settled with remaining y-parallaxes above the required tolerance"
     assert np.abs(result.parallaxes).max() <= REQUIRED_MM
-    np.testing.assert_allclose(np.asarray(result.elements.stack()),
-                               np.asarray(elements.stack()), rtol=0, atol=1e-7)
-    return "recovered"
+    found, true = np.asarray(result.elements.stack()), np.asarray(elements.stack())
+    if np.allclose(found, true, rtol=0, atol=1e-7):
+        return "recovered"
+    assessment = result.assess()
+    assert bool(assessment.weak_geometry | assessment.imprecise), (found, true)
+    return "another exact solution, on a geometry the assessment refuses"
+
+
+NEARLY_ON_A_LINE = (96.0, Elements(0.0, 0.0, 0.0, 0.0, -0.09375),
+                    np.array([0.0, 0.0, 1.0, 2.0, 3.0, 4.0, -1.0]),
+                    np.array([0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0]),
+                    np.array([-75.72990354, -75.72990354, -83.49820789, -82.58064516,
+                              -81.66308244, -80.74551971, -85.33333333]),
+                    np.array([0.0, 0.92604502, 0.0, 0.0, 0.0, 0.0, 0.91756272]))
+"""Found by Hypothesis: five of seven points on one line; other elements (phi 0.0173,
+bz/bx -0.0746) leave y-parallaxes of 6e-10 mm, and the assessment calls it imprecise."""
 
 
 @settings(max_examples=examples(150), deadline=None)
 @given(noise_free_pairs())
+@example(NEARLY_ON_A_LINE)
 def test_general_method_recovers_a_noise_free_pair(case):
     f, elements, x, y, x_star, y_star = case
     try:
