@@ -384,11 +384,18 @@ def check_spread(x, y, x_star, y_star):
     picture: the general method's (14) cannot fix the five elements from them, and the
     approximation would run away (over relief the normal equations are not singular
     enough to say so)."""
-    x, y, x_star, y_star = np.broadcast_arrays(x, y, x_star, y_star)
-    for u, v in ((x, y), (x_star, y_star)):     # a picture at a time, as laid out in memory
-        width, extent = line_band(u, v)
-        if not np.all((width >= ZERO_MM) & (width >= BAND * extent)):
-            raise GeometryError(degenerate_geometry(x, y, x_star, y_star))
+    if max(np.ndim(x), np.ndim(x_star)) > 1:    # a batch: a picture at a time, its models
+        x, y, x_star, y_star = np.broadcast_arrays(x, y, x_star, y_star)   # along rows
+        bands = (line_band(x, y), line_band(x_star, y_star))
+    else:
+        try:                            # one model: both pictures at once (quicker for one)
+            u, v = np.array((x, x_star), dtype=float), np.array((y, y_star), dtype=float)
+        except ValueError:              # shapes differ: broadcast them first
+            x, y, x_star, y_star = np.broadcast_arrays(x, y, x_star, y_star)
+            u, v = np.array((x, x_star), dtype=float), np.array((y, y_star), dtype=float)
+        bands = (line_band(u, v),)
+    if not all(np.all((width >= ZERO_MM) & (width >= BAND * extent)) for width, extent in bands):
+        raise GeometryError(degenerate_geometry(x, y, x_star, y_star))
 
 
 def degenerate_geometry(x, y, x_star, y_star):
